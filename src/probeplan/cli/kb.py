@@ -1,0 +1,3 @@
+"""Commands: kb (filled in by its stage)."""
+
+from . import app  # noqa: F401

@@ -1,0 +1,3 @@
+"""Commands: lab (filled in by its stage)."""
+
+from . import app  # noqa: F401

@@ -1,0 +1,3 @@
+"""Commands: run (filled in by its stage)."""
+
+from . import app  # noqa: F401

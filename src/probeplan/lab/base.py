@@ -1,0 +1,166 @@
+"""The lab interface: what a robot with two cameras can do and sense.
+
+The reasoner sees the world only through this interface, so it may use only
+what a real robot would have: camera images (with the cameras' calibration),
+an image of the empty table taken once, and the robot's own end-effector
+position and contact force while it acts. It never sees an object's material
+or label.
+"""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..model import Dimension, ProbeAction
+from ..registry import Registry
+
+#: The two views of the paper (Sec. 4.1.1, M = 2).
+VIEWS = ("top", "side")
+#: The three captures of a probe (Sec. 4.1.2): before the deforming action, during it, after recovery.
+PHASES = ("before", "during", "after")
+
+
+@dataclass(frozen=True)
+class CameraModel:
+    """A calibrated pinhole camera: intrinsics ``K`` and the world → camera transform.
+
+    Camera frame convention: x right, y down, z forward (OpenCV).
+    """
+
+    name: str
+    width: int
+    height: int
+    K: tuple[tuple[float, float, float], ...]
+    world_to_camera: tuple[tuple[float, ...], ...]  # 4 × 4
+
+    def project(self, points: np.ndarray) -> np.ndarray:
+        """World points (N × 3) → pixel coordinates (N × 2)."""
+        pts = np.atleast_2d(np.asarray(points, float))
+        T = np.asarray(self.world_to_camera)
+        cam = pts @ T[:3, :3].T + T[:3, 3]
+        uv = cam @ np.asarray(self.K).T
+        return uv[:, :2] / uv[:, 2:3]
+
+    def pixel_to_plane(self, u: float, v: float, z: float) -> np.ndarray:
+        """The world point at height ``z`` seen at pixel (u, v)."""
+        T = np.asarray(self.world_to_camera)
+        R, t = T[:3, :3], T[:3, 3]
+        ray_cam = np.linalg.solve(np.asarray(self.K), np.array([u, v, 1.0]))
+        origin = -R.T @ t
+        ray = R.T @ ray_cam
+        s = (z - origin[2]) / ray[2]
+        return origin + s * ray
+
+
+@dataclass
+class Views:
+    """One capture of the scene from every camera."""
+
+    images: dict[str, np.ndarray]           # view name → H × W × 3 uint8
+    cameras: dict[str, CameraModel]
+    table_height: float                      # world z of the table surface, metres
+
+    @property
+    def top(self) -> np.ndarray:
+        return self.images["top"]
+
+    @property
+    def side(self) -> np.ndarray:
+        return self.images["side"]
+
+
+@dataclass(frozen=True)
+class ProbeTarget:
+    """Where and what to probe, as perception found it (never the object's identity)."""
+
+    position: tuple[float, float]            # world x, y of the object's centre on the table, metres
+    extent: tuple[float, float]              # footprint size along world x and y, metres
+    height: float                            # measured height above the table, metres
+    dimension: Dimension
+    label: str = ""                          # the object's name, for logs and file names only
+
+
+@dataclass
+class SensingSeries:
+    """The robot's own sensing over one probe, sampled in time."""
+
+    time: np.ndarray                         # (N,) seconds since the probe started
+    ee_position: np.ndarray                  # (N, 3) acting end effector, world metres
+    force: np.ndarray                        # (N,) contact force magnitude on the end effector(s), newtons
+    phase: list[str]                         # (N,) "approach", "deform", "hold", "recover", "release", …
+    extra: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def save(self, path: Path) -> Path:
+        """Write the series as CSV (one row per sample) and return the path."""
+        path = Path(path)
+        cols = ["time", "ee_x", "ee_y", "ee_z", "force", "phase"] + sorted(self.extra)
+        with path.open("w") as f:
+            f.write(",".join(cols) + "\n")
+            for i in range(len(self.time)):
+                row = [f"{self.time[i]:.5f}", *(f"{c:.6f}" for c in self.ee_position[i]), f"{self.force[i]:.5f}", self.phase[i]]
+                row += [f"{float(self.extra[k][i]):.6f}" for k in sorted(self.extra)]
+                f.write(",".join(row) + "\n")
+        return path
+
+
+@dataclass
+class ProbeRecord:
+    """What one probe produced: the three captures per view and the robot's sensing."""
+
+    action: ProbeAction
+    target: ProbeTarget
+    images: dict[str, dict[str, np.ndarray]]  # phase → view → image
+    background: dict[str, np.ndarray]         # view → image of the probing station without the object
+    cameras: dict[str, CameraModel]
+    sensing: SensingSeries
+    sim_time_s: float
+    wall_time_s: float
+    table_height: float
+
+
+@dataclass
+class LabScene:
+    """What to lay on the table: object spec names or paths, and the instruction."""
+
+    objects: list[str]
+    instruction: str = "Pack all the objects."
+    name: str = "scene"
+
+
+class Lab(abc.ABC):
+    """A robot with a top and a side camera over a table, able to probe objects."""
+
+    name: str = "lab"
+
+    @abc.abstractmethod
+    def setup(self, scene: LabScene, seed: int = 0) -> None:
+        """Lay the scene out (a simulator builds it; a real robot may ask a person, or do nothing)."""
+
+    @abc.abstractmethod
+    def capture(self) -> Views:
+        """Capture the scene from the top and side cameras."""
+
+    @abc.abstractmethod
+    def capture_background(self) -> Views:
+        """The same cameras looking at the empty table (taken once, as a real robot would)."""
+
+    @abc.abstractmethod
+    def probe(self, target: ProbeTarget, action: ProbeAction) -> ProbeRecord:
+        """Carry out ``action`` then recover on the object at ``target``, capturing before, during and after."""
+
+    def close(self) -> None:
+        """Release resources (renderers, connections)."""
+
+    def __enter__(self) -> "Lab":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+#: Labs by name: ``labs.create("mujoco", ...)``.
+labs: Registry[Lab] = Registry("lab")
