@@ -21,12 +21,20 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
+@app.command()
+def version() -> None:
+    """Print the probeplan version."""
+    from .. import __version__
+
+    print(__version__)
+
+
 # Command modules; importing one registers its commands on ``app``.
+from . import bench as _bench  # noqa: E402,F401  (first: others add to bench_app)
 from . import plan as _plan  # noqa: E402,F401
 from . import kb as _kb  # noqa: E402,F401
 from . import lab as _lab  # noqa: E402,F401
 from . import run as _run  # noqa: E402,F401
-from . import bench as _bench  # noqa: E402,F401
 
 
 def main() -> None:

@@ -1,3 +1,8 @@
-"""Commands: bench (filled in by its stage)."""
+"""Commands: ``probeplan bench …``, the benchmarks. Each stage adds its own benchmark commands to :data:`bench_app`."""
 
-from . import app  # noqa: F401
+import typer
+
+from . import app
+
+bench_app = typer.Typer(help="Benchmarks: speed, memory and the paper's evaluation.", no_args_is_help=True)
+app.add_typer(bench_app, name="bench")
