@@ -21,7 +21,7 @@ from typing import Any, Iterator, Mapping
 from ..model import ObjectName, ProbeplanError
 from .entry import EXPORT_FORMAT, Entry, Provenance, utc_now
 from .location import resolve_kb_path
-from .schema import migrate
+from .schema import SCHEMA_VERSION, current_version, migrate
 
 _COLUMNS = "name, properties, provenance, evidence, created_at, updated_at"
 
@@ -51,8 +51,10 @@ class KnowledgeBase:
                 self._conn.execute(f"PRAGMA busy_timeout = {int(timeout * 1000)}")
                 self._conn.execute("PRAGMA journal_mode = WAL")
                 self._conn.execute("PRAGMA synchronous = FULL")
-                with self._transaction() as conn:
-                    migrate(conn, str(self.path))
+                # Only a missing or older schema needs the write lock, so opening never waits for a writer.
+                if current_version(self._conn) != SCHEMA_VERSION:
+                    with self._transaction() as conn:
+                        migrate(conn, str(self.path))
         except BaseException:
             self.close()
             raise
