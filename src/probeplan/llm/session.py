@@ -1,0 +1,75 @@
+"""The language-model planning path as one object: domain, instance, plan, and the two replanning hooks.
+
+Each step can also be given from elsewhere (e.g. the offline domain's Python
+rendering with a language-model planner): set the attribute instead of calling
+the step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..model import Task
+from .chat import ChatModel
+from .conversation import DEFAULT_CORRECTIONS
+from .script import assemble_script
+from .stages import generate_actions, generate_predicates, goal_state, initial_state, replan_actions, replan_plan, task_plan
+
+
+@dataclass
+class ScriptWriter:
+    """Writes the paper-style script for ``task`` with ``model``, and revises it from execution results."""
+
+    model: ChatModel
+    task: Task
+    corrections: int = DEFAULT_CORRECTIONS
+    object_src: str = ""
+    action_src: str = ""
+    init_src: str = ""
+    goal_table: str = ""
+    plan_src: str = ""
+    analyses: list[str] = field(default_factory=list)
+
+    def write_domain(self) -> None:
+        """Predicate generator, then action generator."""
+        self.object_src = generate_predicates(self.model, self.task.objects, corrections=self.corrections)
+        self.action_src = generate_actions(self.model, self.object_src, self.task.objects,
+                                           corrections=self.corrections)
+
+    def write_instance(self) -> None:
+        """Initial state (needs the object classes), then goal table."""
+        self.init_src = initial_state(self.model, self.task.objects, self.object_src, corrections=self.corrections)
+        self.goal_table = goal_state(self.model, self.task.objects, self.task.instruction,
+                                     corrections=self.corrections)
+
+    def write_plan(self) -> str:
+        self.plan_src = task_plan(self.model, self.script_without_plan, self.goal_table, self.task.objects,
+                                  corrections=self.corrections)
+        return self.script
+
+    def write(self) -> str:
+        """Every stage in the paper's order; the complete script."""
+        self.write_domain()
+        self.write_instance()
+        return self.write_plan()
+
+    @property
+    def script_without_plan(self) -> str:
+        return assemble_script(self.object_src, self.action_src, self.init_src)
+
+    @property
+    def script(self) -> str:
+        return assemble_script(self.object_src, self.action_src, self.init_src, self.plan_src)
+
+    def regenerate_actions(self, exe: str) -> str:
+        """Replanning step 1: analyse ``exe`` and rewrite class Action (the plan is kept). The new script."""
+        rev = replan_actions(self.model, self.script, exe, self.task.objects, corrections=self.corrections)
+        self.analyses.append(rev.analysis)
+        self.action_src = rev.action_src
+        return self.script
+
+    def replan(self, exe: str) -> str:
+        """Replanning step 2: a new plan for the current actions, given ``exe`` of the old one. The new script."""
+        self.plan_src = replan_plan(self.model, self.script, exe, self.goal_table, self.task.objects,
+                                    corrections=self.corrections)
+        return self.script

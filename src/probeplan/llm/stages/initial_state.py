@@ -1,0 +1,25 @@
+"""Initial state descriptor (stage ``initial_state``): Object instantiations, S_init = LLM(O, D)."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from ...model import SceneObject
+from ..chat import ChatModel
+from ..context import object_records
+from ..conversation import DEFAULT_CORRECTIONS, Conversation
+from ..parsing import extract_python
+from ..script import check_instantiations, object_schema
+from ..templates import render
+
+STAGE = "initial_state"
+
+
+def initial_state(model: ChatModel, objects: Sequence[SceneObject], object_src: str, *,
+                  corrections: int = DEFAULT_CORRECTIONS) -> str:
+    """``objectN = Object(...)`` lines, one per object in order, checked against the objects' properties."""
+    schema = object_schema(object_src)
+    prompt = render("initial_state", records=object_records(objects), object_src=object_src.strip())
+    chat = Conversation(model, STAGE, corrections=corrections)
+    return chat.ask(prompt, lambda t: check_instantiations(
+        extract_python(t, wants=("Object(",), what="initial state"), objects, schema))
