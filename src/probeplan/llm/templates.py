@@ -46,7 +46,7 @@ def template_fields(name: str, version: str = PROMPT_VERSION) -> set[str]:
             if m.group("named") or m.group("braced")}
 
 
-def render(name: str, version: str = PROMPT_VERSION, **fields: object) -> str:
+def render(name: str, version: str = PROMPT_VERSION, /, **fields: object) -> str:
     """The template filled in; a missing field is an error naming it, never a half-filled prompt."""
     try:
         return string.Template(template_text(name, version)).substitute({k: str(v) for k, v in fields.items()}).strip()
