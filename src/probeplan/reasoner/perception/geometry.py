@@ -1,0 +1,200 @@
+"""Metric geometry from calibrated views: table-plane rasters, prism silhouettes, height maps.
+
+Two facts carry most of perception:
+
+* A horizontal plane ``z = const`` maps to an image by a homography, so a view's
+  mask can be resampled onto a metric grid of that plane (:meth:`PlaneGrid.rectify`).
+* An object standing on the table is modelled as its footprint extruded to a
+  height ``h``; the side camera then sees the union of the footprint drawn at
+  the table and at ``table + h`` and the walls between. Rendering this for
+  increasing ``h`` tells, for every side pixel, the least height at which the
+  object would cover it (:func:`cover_index`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from ...lab.base import CameraModel
+
+
+#: Projections are continuous with pixel i spanning [i, i + 1); OpenCV draws and samples at integer
+#: coordinates = pixel centres. This shifts the former to the latter.
+_TO_INDEX = np.array([[1.0, 0.0, -0.5], [0.0, 1.0, -0.5], [0.0, 0.0, 1.0]])
+PIXEL_CENTRE = 0.5
+
+
+def camera_centre(cam: CameraModel) -> np.ndarray:
+    T = np.asarray(cam.world_to_camera, float)
+    return -T[:3, :3].T @ T[:3, 3]
+
+
+def camera_depth(cam: CameraModel, points: np.ndarray) -> np.ndarray:
+    """Distance along the optical axis of world points (N × 3)."""
+    T = np.asarray(cam.world_to_camera, float)
+    return np.atleast_2d(points) @ T[2, :3] + T[2, 3]
+
+
+def plane_points(cam: CameraModel, uv: np.ndarray, z: float) -> np.ndarray:
+    """World points at height ``z`` seen at pixels ``uv`` (N × 2) → (N × 3); vectorised pixel_to_plane."""
+    uv = np.atleast_2d(np.asarray(uv, float))
+    T = np.asarray(cam.world_to_camera, float)
+    R, t = T[:3, :3], T[:3, 3]
+    rays = np.linalg.solve(np.asarray(cam.K, float), np.column_stack([uv, np.ones(len(uv))]).T).T @ R
+    origin = -R.T @ t
+    s = (z - origin[2]) / rays[:, 2]
+    return origin + s[:, None] * rays
+
+
+@dataclass(frozen=True)
+class PlaneGrid:
+    """A metric raster of part of a horizontal plane: cell (row i, col j) ↔ world (x0 + j·res, y0 + i·res)."""
+
+    x0: float
+    y0: float
+    res: float
+    width: int
+    height: int
+
+    @classmethod
+    def around(cls, xy: np.ndarray, res: float, margin: float) -> "PlaneGrid":
+        lo = np.asarray(xy).min(0) - margin
+        hi = np.asarray(xy).max(0) + margin
+        w, h = np.ceil((hi - lo) / res).astype(int) + 1
+        return cls(float(lo[0]), float(lo[1]), res, int(w), int(h))
+
+    def world(self, ij_or_cols: np.ndarray) -> np.ndarray:
+        """Grid points given as (col, row) pairs (OpenCV order) → world x, y."""
+        p = np.atleast_2d(np.asarray(ij_or_cols, float))
+        return np.column_stack([self.x0 + p[:, 0] * self.res, self.y0 + p[:, 1] * self.res])
+
+    def cell(self, xy: np.ndarray) -> np.ndarray:
+        p = np.atleast_2d(np.asarray(xy, float))
+        return np.column_stack([(p[:, 0] - self.x0) / self.res, (p[:, 1] - self.y0) / self.res])
+
+    def homography(self, cam: CameraModel, z: float) -> np.ndarray:
+        """3 × 3 map from grid (col, row, 1) to image pixels for the plane at height ``z``."""
+        T = np.asarray(cam.world_to_camera, float)
+        M = np.array([[self.res, 0, self.x0], [0, self.res, self.y0], [0, 0, z], [0, 0, 1]])
+        return _TO_INDEX @ np.asarray(cam.K, float) @ T[:3, :] @ M
+
+    def rectify(self, image: np.ndarray, cam: CameraModel, z: float, *, nearest: bool = True) -> np.ndarray:
+        """Resample a view (mask or image) onto this grid of the plane at height ``z``."""
+        H = self.homography(cam, z)
+        src = image.astype(np.uint8) if image.dtype == bool else image
+        out = cv2.warpPerspective(src, H, (self.width, self.height),
+                                  flags=(cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR) | cv2.WARP_INVERSE_MAP,
+                                  borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        return out.astype(bool) if image.dtype == bool else out
+
+    @property
+    def cell_area(self) -> float:
+        return self.res * self.res
+
+
+def footprint_outline(mask: np.ndarray, grid: PlaneGrid, *, convex: bool) -> np.ndarray:
+    """World outline (M × 2) of a footprint raster: its convex hull, or its largest outer contour."""
+    cs, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    if not cs:
+        return np.zeros((0, 2))
+    pts = np.vstack([c[:, 0] for c in cs]) if convex else max(cs, key=cv2.contourArea)[:, 0]
+    if convex:
+        pts = cv2.convexHull(pts.astype(np.int32))[:, 0]
+    else:
+        pts = cv2.approxPolyDP(pts.astype(np.int32), 1.0, True)[:, 0]
+    return grid.world(pts)
+
+
+@dataclass(frozen=True)
+class Roi:
+    """A rectangle of an image: ``image[y0:y1, x0:x1]``."""
+
+    x0: int
+    y0: int
+    x1: int
+    y1: int
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (self.y1 - self.y0, self.x1 - self.x0)
+
+    def crop(self, image: np.ndarray) -> np.ndarray:
+        return image[self.y0:self.y1, self.x0:self.x1]
+
+    def paste(self, full_shape: tuple[int, int], part: np.ndarray, fill=0) -> np.ndarray:
+        out = np.full(full_shape, fill, dtype=part.dtype)
+        out[self.y0:self.y1, self.x0:self.x1] = part
+        return out
+
+
+def silhouette_roi(cam: CameraModel, outline: np.ndarray, table_z: float, h_max: float, pad: int = 3) -> Roi:
+    pts = np.vstack([np.column_stack([outline, np.full(len(outline), table_z + z)]) for z in (0.0, h_max)])
+    uv = cam.project(pts)
+    x0, y0 = np.floor(uv.min(0)).astype(int) - pad
+    x1, y1 = np.ceil(uv.max(0)).astype(int) + pad + 1
+    return Roi(max(int(x0), 0), max(int(y0), 0), min(int(x1), cam.width), min(int(y1), cam.height))
+
+
+def _fill_prism(canvas: np.ndarray, cam: CameraModel, outline: np.ndarray, table_z: float, h: float,
+                offset: np.ndarray, value, convex: bool) -> None:
+    lo = cam.project(np.column_stack([outline, np.full(len(outline), table_z)])) - offset - PIXEL_CENTRE
+    hi = cam.project(np.column_stack([outline, np.full(len(outline), table_z + h)])) - offset - PIXEL_CENTRE
+    s = 16.0  # fixed-point subpixel precision for OpenCV drawing
+    if convex:
+        pts = cv2.convexHull(np.round(np.vstack([lo, hi]) * s).astype(np.int32))
+        cv2.fillConvexPoly(canvas, pts, value, shift=4)
+        return
+    cv2.fillPoly(canvas, [np.round(lo * s).astype(np.int32), np.round(hi * s).astype(np.int32)], value, shift=4)
+    n = len(outline)
+    for i in range(n):
+        j = (i + 1) % n
+        quad = np.round(np.array([lo[i], lo[j], hi[j], hi[i]]) * s).astype(np.int32)
+        cv2.fillConvexPoly(canvas, quad, value, shift=4)
+
+
+def prism_silhouette(cam: CameraModel, outline: np.ndarray, table_z: float, h: float, roi: Roi,
+                     convex: bool = True) -> np.ndarray:
+    """Mask (in ``roi``) of the footprint ``outline`` extruded from the table to height ``h``."""
+    canvas = np.zeros(roi.shape, np.uint8)
+    _fill_prism(canvas, cam, outline, table_z, h, np.array([roi.x0, roi.y0], float), 1, convex)
+    return canvas.astype(bool)
+
+
+def height_levels(h_max: float) -> np.ndarray:
+    """Heights tried by :func:`cover_index`: millimetre steps for thin things, coarser above."""
+    fine = np.arange(0.0, 0.012, 0.001)
+    coarse = np.arange(0.012, h_max + 1e-9, 0.002)
+    return np.concatenate([fine, coarse])
+
+
+def cover_index(cam: CameraModel, outline: np.ndarray, table_z: float, levels: np.ndarray, roi: Roi,
+                convex: bool = True) -> np.ndarray:
+    """For each pixel of ``roi``: the index of the least level at which the extruded footprint covers it.
+
+    Pixels no level covers get ``len(levels)``; ``levels[i]`` are heights above the table.
+    """
+    idx = np.full(roi.shape, len(levels), np.int32)
+    off = np.array([roi.x0, roi.y0], float)
+    for i in range(len(levels) - 1, -1, -1):   # lower levels overwrite higher ones: the least covering level stays
+        _fill_prism(idx, cam, outline, table_z, float(levels[i]), off, int(i), convex)
+    return idx
+
+
+def ray_height_at_axis(cam: CameraModel, roi: Roi, axis_xy: np.ndarray, table_z: float) -> np.ndarray:
+    """Height above the table at which each pixel's ray passes closest to the vertical axis through ``axis_xy``.
+
+    Where a cone's apex or a sphere's crown is seen, this is that point's height.
+    """
+    ys, xs = np.mgrid[roi.y0:roi.y1, roi.x0:roi.x1]
+    uv = np.column_stack([xs.ravel() + 0.5, ys.ravel() + 0.5])
+    T = np.asarray(cam.world_to_camera, float)
+    R, t = T[:3, :3], T[:3, 3]
+    rays = np.linalg.solve(np.asarray(cam.K, float), np.column_stack([uv, np.ones(len(uv))]).T).T @ R
+    c = -R.T @ t
+    dxy = rays[:, :2]
+    s = ((np.asarray(axis_xy, float) - c[:2]) @ dxy.T) / np.maximum((dxy * dxy).sum(1), 1e-12)
+    z = c[2] + s * rays[:, 2] - table_z
+    return z.reshape(roi.shape)
