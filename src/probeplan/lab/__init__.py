@@ -1,10 +1,12 @@
 """Where the robot acts on objects.
 
 :class:`~probeplan.lab.base.Lab` is the one boundary between the method and the
-physical world. The MuJoCo simulator is one implementation; a real robot with
-cameras is another. Nothing outside this package imports MuJoCo.
+physical world. The MuJoCo simulator (``labs.create("mujoco")``) is one
+implementation; a real robot with cameras is another. Nothing outside this
+package imports MuJoCo, and MuJoCo itself is imported only when a lab is used.
 """
 
-from .base import Lab, LabScene, ProbeRecord, ProbeTarget, SensingSeries, Views, CameraModel, labs
+from .base import CameraModel, Lab, LabScene, ProbeRecord, ProbeTarget, SensingSeries, Views, labs
+from . import simulator as _simulator  # noqa: F401  (registers "mujoco")
 
 __all__ = ["Lab", "LabScene", "ProbeRecord", "ProbeTarget", "SensingSeries", "Views", "CameraModel", "labs"]

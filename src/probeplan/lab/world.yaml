@@ -1,0 +1,91 @@
+# The simulated lab as data: the table, the bin, cameras, lights, the robot's end
+# effectors, the probing motions and the numerical settings. Units: metres,
+# seconds, newtons, degrees. Object specs live in library/.
+
+image: {width: 640, height: 480}
+
+table:
+  size: [1.0, 0.8]              # full x, y extent of the top
+  height: 0.75                  # world z of the top surface
+  thickness: 0.04
+  # A saturated magenta: far in colour from every object of the library,
+  # including white, beige, gray, black and see-through ones.
+  rgba: [0.58, 0.16, 0.58, 1.0]
+  friction: 0.9
+
+bin:                            # open box the objects are packed into; part of the empty-table background
+  center: [0.33, 0.25]          # x, y on the table
+  size: [0.26, 0.22, 0.12]      # outer x, y, z
+  wall: 0.008
+  rgba: [0.25, 0.32, 0.38, 1.0]
+
+layout:
+  area: [[-0.45, 0.18], [-0.36, 0.36]]   # x range, y range where object centres may go (clear of the bin)
+  margin: 0.02                  # minimum gap between footprints
+  max_side_occlusion: 0.35      # at most this fraction of an object's side-view box may be covered by nearer objects
+  attempts: 400
+
+cameras:
+  top:  {pos: [0.0, 0.0, 1.90], lookat: [0.0, 0.0, 0.75], up: [0.0, 1.0, 0.0], fovy: 45}
+  # Elevated oblique front view, so objects behind others stay visible.
+  side: {pos: [0.0, -0.88, 1.36], lookat: [0.0, 0.0, 0.75], up: [0.0, 0.0, 1.0], fovy: 50}
+
+lights:
+  - {pos: [0.4, -0.5, 2.4], lookat: [0.0, 0.0, 0.75], diffuse: 0.55, castshadow: true}
+  - {pos: [-0.6, 0.4, 2.2], lookat: [0.0, 0.0, 0.75], diffuse: 0.30, castshadow: false}
+ambient: 0.35
+
+jitter:                         # drawn from the seed
+  camera_pos: 0.015             # ± metres per axis
+  camera_lookat: 0.01
+  camera_fovy: 1.0              # ± degrees
+  light_pos: 0.25
+  light_diffuse: 0.10           # ± fraction
+
+# The probing station: a clear table with its own top and side cameras. The robot
+# carries the object there, squares its long side with the station's x axis,
+# probes it and carries it back.
+station:
+  table: {size: [0.7, 0.5], height: 0.75, thickness: 0.04}
+  cameras:
+    top:  {pos: [0.0, 0.0, 1.50], lookat: [0.0, 0.0, 0.75], up: [0.0, 1.0, 0.0], fovy: 45}
+    # Near-horizontal view from the front, as in the paper's probing images.
+    side: {pos: [0.0, -0.78, 0.95], lookat: [0.0, 0.0, 0.79], up: [0.0, 0.0, 1.0], fovy: 42}
+  lights:
+    - {pos: [0.3, -0.6, 1.9], lookat: [0.0, 0.0, 0.75], diffuse: 0.55, castshadow: true}
+    - {pos: [-0.5, 0.3, 1.8], lookat: [0.0, 0.0, 0.75], diffuse: 0.30, castshadow: false}
+
+end_effector:
+  rgba: [0.05, 0.75, 0.85, 1.0]          # cyan, a colour no object has
+  wrist_rgba: [0.10, 0.45, 0.55, 1.0]
+  max_force: 30.0                         # N per axis, the arm's force limit
+  max_torque: 1.5                         # N m per wrist axis
+  kp: 3000.0                              # N/m position gain
+  kp_rot: 60.0                            # N m/rad
+  damping_ratio: 1.0
+  pad_radius: 0.018                       # pushing pad
+  home_offset: [0.0, 0.0, 0.16]           # parked this far above the grasp point
+  park_spread: 0.10                       # parked end effectors stand this far apart beyond the grasp points
+
+actions:
+  grasp_inset: 0.08                       # grasp this fraction of the length in from each end
+  settle: 0.35                            # s, before anything happens
+  approach: 0.6
+  deform: 1.2
+  hold: 0.3
+  recover: 0.7
+  release: 0.5
+  final_settle: 0.7
+  bend:   {angle: 170.0, recover_fraction: 0.5}   # total turning of the rod, and how much of it recover undoes before letting go
+  fold:   {angle: 172.0, recover_to: 98.0, clearance: 0.004}  # recover unfolds back to this angle, past upright, then lets go
+  push:   {depth_fraction: 0.45, clearance: 0.01}
+
+simulation:
+  timestep: 0.002
+  rod_segments: 12
+  sheet_strips: 14
+  solid_layers: 4
+  # Instability checks; a probe that trips one fails with the object's name.
+  max_speed: 6.0                          # m/s of any object body
+  max_penetration: 0.006                  # m into the table or another geom
+  max_escape: 0.5                         # m an object may travel from the station centre
