@@ -1,3 +1,176 @@
-"""Commands: plan (filled in by its stage)."""
+"""Commands: ``plan``, ``validate``, ``export-pddl`` and ``bench planner``.
 
-from . import app  # noqa: F401
+Exit codes: 0 when the plan is valid (``plan``) or the script succeeds
+(``validate``), 1 when it is not, 2 for bad input.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from ..model import ProbeplanError, Task
+from . import app
+from .bench import bench_app
+from .common import emit
+
+JsonOption = Annotated[bool, typer.Option("--json", help="Print the result as JSON.")]
+InstanceOption = Annotated[Optional[int], typer.Option(
+    "--instance", metavar="N", show_default=False, help="Paper instance 1–38, with ground-truth properties.")]
+SceneOption = Annotated[Optional[Path], typer.Option(
+    "--scene", metavar="FILE", show_default=False,
+    help="Scene file (YAML or JSON): {instruction: ..., objects: [{name: ..., properties: [...]}, ...]}.")]
+TimeoutOption = Annotated[float, typer.Option(
+    "--timeout", metavar="S", help="Wall-clock limit for running a script in the sandbox.")]
+
+
+def _task(instance: int | None, scene: Path | None) -> Task:
+    if (instance is None) == (scene is None):
+        raise ProbeplanError("give exactly one of --instance N or --scene FILE")
+    if instance is not None:
+        from .. import dataset
+
+        return dataset.instance_task(instance)
+    from ..instance import load_scene
+
+    return load_scene(scene)
+
+
+def _show_plan(d: dict) -> None:
+    print(f"objects: {', '.join(o['name'] + ' (' + ', '.join(o['properties']) + ')' for o in d['objects'])}")
+    for w in d["warnings"]:
+        print(f"warning: {w}")
+    print(f"plan ({d['plan_length']} steps, planner {d['planner']}, {d['time_s']:.3f} s):")
+    for i, step in enumerate(d["plan"], 1):
+        print(f"  {i:3d}. {step}")
+    print(f"valid: {d['valid']}   optimal: {d['optimal']} (shortest possible: {d['optimal_length']} steps)")
+    if d["pddl_validation"] and not d["pddl_validation"]["valid"]:
+        print(f"PDDL validation: {d['pddl_validation']['reason']}")
+    for name, path in d["files"].items():
+        print(f"wrote {name}: {path}")
+
+
+@app.command("plan")
+def plan_cmd(
+    instance: InstanceOption = None,
+    scene: SceneOption = None,
+    planner: Annotated[Optional[str], typer.Option(
+        "--planner", metavar="NAME", show_default=False,
+        help="Planner to use (default: fast-downward-opt).")] = None,
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", metavar="DIR", show_default=False,
+        help="Write plan.py (the paper-style script), goal.md, plan.txt, domain.pddl and problem.pddl here.")] = None,
+    timeout: TimeoutOption = 10.0,
+    as_json: JsonOption = False,
+) -> None:
+    """Plan a paper instance or a scene offline, and validate the plan (PDDL and script)."""
+    from ..planning import DEFAULT_PLANNER, plan_task
+
+    task = _task(instance, scene)
+    report = plan_task(task, planner or DEFAULT_PLANNER, out, timeout)
+    data = report.to_dict()
+    emit(data, as_json, _show_plan)
+    if not data["valid"]:
+        raise typer.Exit(1)
+
+
+def _show_verdict(d: dict) -> None:
+    for line in d["output"]:
+        print(f"| {line}")
+    print(f"success: {d['success']}")
+    if d["syntax_error"]:
+        print(f"syntax error: {d['syntax_error']}")
+    if d["runtime_error"]:
+        print(f"runtime error: {d['runtime_error']}")
+    if d["blocked"]:
+        print(f"blocked: {d['blocked']}")
+    if d["semantic_errors"]:
+        print(f"semantic errors ({len(d['semantic_errors'])}):")
+        for e in d["semantic_errors"]:
+            print(f"  {e}")
+    print(f"goal reached: {d['goal_reached']}")
+    if d["unreached"]:
+        print(f"unreached: {', '.join(d['unreached'])}")
+
+
+@app.command("validate")
+def validate_cmd(
+    script: Annotated[Path, typer.Argument(metavar="SCRIPT.py", help="A paper-style Python plan script.")],
+    goal: Annotated[Optional[Path], typer.Option(
+        "--goal", metavar="GOAL.md", show_default=False,
+        help="Goal table (Markdown); default: every Object instance ends in the bin.")] = None,
+    timeout: TimeoutOption = 10.0,
+    as_json: JsonOption = False,
+) -> None:
+    """Run a plan script in the sandbox and report syntax and semantic errors and whether the goal is reached."""
+    from ..validation import validate_script_file
+
+    verdict = validate_script_file(script, goal, timeout)
+    emit(verdict.to_dict(), as_json, _show_verdict)
+    if not verdict.success:
+        raise typer.Exit(1)
+
+
+@app.command("export-pddl")
+def export_pddl_cmd(
+    out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Directory for domain.pddl and problem.pddl.")],
+    instance: InstanceOption = None,
+    scene: SceneOption = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Write the domain and the problem of a paper instance or a scene as PDDL."""
+    from ..domain import build_problem, compile_domain, write_pddl
+    from ..instance import describe_instance
+
+    task = _task(instance, scene)
+    domain = compile_domain(task)
+    d, p = write_pddl(build_problem(domain, describe_instance(task, domain)), out)
+    data = {"domain": str(d), "problem": str(p), "warnings": domain.warnings}
+
+    def human(x: dict) -> None:
+        for w in x["warnings"]:
+            print(f"warning: {w}")
+        print(f"wrote {x['domain']}\nwrote {x['problem']}")
+
+    emit(data, as_json, human)
+
+
+def _sizes(text: str) -> list[int]:
+    try:
+        sizes = [int(s) for s in text.split(",") if s.strip()]
+    except ValueError:
+        raise ProbeplanError(f"--sizes must be comma-separated whole numbers, not {text!r}") from None
+    if not sizes or any(s < 1 for s in sizes):
+        raise ProbeplanError("--sizes needs at least one size, each at least 1")
+    return sizes
+
+
+@bench_app.command("planner")
+def bench_planner_cmd(
+    sizes: Annotated[str, typer.Option("--sizes", help="Scene sizes (objects), comma-separated.")] = "10,100,1000",
+    repeat: Annotated[int, typer.Option("--repeat", min=1, help="Runs per size; the median is reported.")] = 3,
+    planner: Annotated[str, typer.Option("--planner", metavar="NAME", help="Planner to time.")] = "fast-downward-opt",
+    validate: Annotated[bool, typer.Option(
+        "--validate", help="Also time both validators on each plan (not part of plan time).")] = False,
+    as_json: JsonOption = False,
+) -> None:
+    """Plan time for synthetic scenes of 10, 100 and 1000 objects (target: 1000 in ≤ 5 s)."""
+    from ..planning.benchmark import bench_planner
+
+    data = bench_planner(_sizes(sizes), repeat, planner, validate)
+
+    def human(d: dict) -> None:
+        print(f"planner {d['planner']}, target {d['target']}")
+        for r in d["sizes"]:
+            extra = ""
+            if "pddl_validate_s" in r:
+                extra = (f"  validate: pddl {r['pddl_validate_s']:.3f} s ({r['pddl_valid']}), "
+                         f"script {r['script_validate_s']:.3f} s ({r['script_success']})")
+            print(f"  {r['size']:6d} objects: median {r['median_s']:.3f} s (min {r['min_s']:.3f}, max {r['max_s']:.3f}),"
+                  f" {r['plan_length']} steps, optimal length {r['optimal_length_reached']}{extra}")
+        if d["target_met"] is not None:
+            print(f"target met: {d['target_met']}")
+
+    emit(data, as_json, human)

@@ -1,1 +1,19 @@
-"""validation stage."""
+"""The plan validator: paper-style Python scripts in a sandbox, PDDL plans through unified-planning.
+
+- :func:`validate_script` / :func:`validate_script_file` → :class:`ScriptVerdict`
+- :func:`validate_pddl_plan` → :class:`PddlVerdict`
+- :func:`run_in_sandbox` — the sandbox itself (:class:`Limits`, :class:`SandboxRun`)
+"""
+
+from .pddl import PddlVerdict, to_up_plan, validate_pddl_plan
+from .sandbox import Limits, SandboxRun, run_in_sandbox
+from .script import (
+    DEFAULT_TIMEOUT_S, ERROR_TAG, ScriptVerdict, read_goal_table, read_script, validate_script,
+    validate_script_file, verdict_from_run,
+)
+
+__all__ = [
+    "DEFAULT_TIMEOUT_S", "ERROR_TAG", "Limits", "PddlVerdict", "SandboxRun", "ScriptVerdict", "read_goal_table",
+    "read_script", "run_in_sandbox", "to_up_plan", "validate_pddl_plan", "validate_script", "validate_script_file",
+    "verdict_from_run",
+]

@@ -1,0 +1,69 @@
+"""Planner benchmark: plan time for synthetic scenes of growing size.
+
+A scene of N objects cycles through the paper's 14 objects (with their true
+properties), so every property class occurs once N ≥ 14; repeated objects get the
+``_2``, ``_3`` … suffixes.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+from .. import dataset
+from ..model import SceneObject, Task, disambiguate, optimal_plan_length
+from .base import DEFAULT_PLANNER, PlanningProblem, create_planner
+
+TARGET_SIZE = 1000
+TARGET_SECONDS = 5.0
+
+
+def synthetic_task(size: int) -> Task:
+    """``size`` objects drawn in turn from the paper's 14, with ground-truth properties."""
+    objs = dataset.paper_objects()
+    truth = dataset.ground_truth()
+    chosen = [objs[i % len(objs)] for i in range(size)]
+    names = disambiguate(o.name for o in chosen)
+    return Task([SceneObject(n, frozenset({truth[o.spec]})) for n, o in zip(names, chosen)])
+
+
+def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLANNER,
+                  validate: bool = False) -> dict:
+    """Median, min and max plan time per size (unified-planning is loaded before timing starts)."""
+    from ..domain import build_problem, up_environment
+    from ..validation import validate_pddl_plan, validate_script
+
+    up_environment()
+    engine = create_planner(planner)
+    rows = []
+    for size in sizes:
+        problem = PlanningProblem.from_task(synthetic_task(size))
+        times, result = [], None
+        for _ in range(repeat):
+            result = engine.plan(problem)
+            times.append(result.time_s)
+        row = {
+            "size": size,
+            "plan_length": len(result.plan),
+            "optimal_length": optimal_plan_length(problem.task.objects),
+            "median_s": round(statistics.median(times), 4),
+            "min_s": round(min(times), 4),
+            "max_s": round(max(times), 4),
+            "repeat": repeat,
+        }
+        row["optimal_length_reached"] = row["plan_length"] == row["optimal_length"]
+        if validate:
+            t0 = time.perf_counter()
+            pddl = validate_pddl_plan(build_problem(problem.domain, problem.instance), result.plan.steps)
+            row["pddl_valid"], row["pddl_validate_s"] = pddl.valid, round(time.perf_counter() - t0, 4)
+            t0 = time.perf_counter()
+            verdict = validate_script(result.script, problem.instance.goal, timeout=60)
+            row["script_success"], row["script_validate_s"] = verdict.success, round(time.perf_counter() - t0, 4)
+        rows.append(row)
+    target = next((r for r in rows if r["size"] == TARGET_SIZE), None)
+    return {
+        "planner": engine.name,
+        "sizes": rows,
+        "target": f"{TARGET_SIZE} objects in <= {TARGET_SECONDS:g} s",
+        "target_met": None if target is None else target["median_s"] <= TARGET_SECONDS,
+    }

@@ -1,0 +1,77 @@
+"""Fast Downward through unified-planning (up-fast-downward), the offline task planner.
+
+Registered as ``fast-downward-opt`` (A* with LM-cut: optimal; the default) and
+``fast-downward`` (LAMA-first: fast, not guaranteed optimal). Both plan for one
+representative per property class and expand (:mod:`.symmetry`) unless created
+with ``reduce_symmetry=False``, which hands the whole problem to Fast Downward.
+"""
+
+from __future__ import annotations
+
+import time
+
+from ..domain import build_problem, compile_domain, up_environment
+from ..instance import describe_instance
+from ..model import Plan, Primitive, ProbeplanError, Step
+from .base import Planner, PlanningProblem, PlanResult, planners
+from .script import assemble_script
+from .symmetry import expand_plan, representative_task
+
+#: unified-planning engine name → what it guarantees.
+ENGINES = {"fast-downward-opt": "optimal", "fast-downward": "satisficing"}
+
+
+class FastDownwardPlanner(Planner):
+    def __init__(self, engine: str = "fast-downward-opt", reduce_symmetry: bool = True) -> None:
+        if engine not in ENGINES:
+            raise ProbeplanError(f"unknown Fast Downward engine {engine!r} (known: {', '.join(ENGINES)})")
+        self.engine = engine
+        self.name = engine
+        self.reduce_symmetry = reduce_symmetry
+        self.optimal = ENGINES[engine] == "optimal"
+
+    def _solve(self, problem) -> tuple[list[Step] | None, str]:
+        from unified_planning.engines import PlanGenerationResultStatus as S
+        from unified_planning.shortcuts import OneshotPlanner
+
+        with OneshotPlanner(name=self.engine) as engine:
+            result = engine.solve(problem)
+        if result.status in (S.SOLVED_OPTIMALLY, S.SOLVED_SATISFICING) and result.plan is not None:
+            steps = [Step(Primitive(a.action.name), a.actual_parameters[0].object().name)
+                     for a in result.plan.actions]
+            return steps, result.status.name
+        return None, result.status.name
+
+    def plan(self, problem: PlanningProblem, feedback=None) -> PlanResult:
+        """Plan with Fast Downward; ``feedback`` is ignored, as the compiled actions need no correction."""
+        up_environment()   # imports unified-planning before the clock starts; turns its banner off
+        start = time.perf_counter()
+        if self.reduce_symmetry:
+            rep_task, members = representative_task(problem.task)
+            rep_domain = compile_domain(rep_task)
+            up_problem = build_problem(rep_domain, describe_instance(rep_task, rep_domain))
+        else:
+            members = {}
+            up_problem = build_problem(problem.domain, problem.instance)
+        steps, status = self._solve(up_problem)
+        details = {"engine": self.engine, "status": status, "symmetry_reduction": self.reduce_symmetry,
+                   "problem_objects": len(up_problem.all_objects)}
+        if steps is None:
+            elapsed = time.perf_counter() - start
+            return PlanResult(Plan([]), self.name, elapsed, assemble_script(problem.domain_python, problem.instance,
+                                                                            Plan([])),
+                              solved=False, message=f"Fast Downward found no plan ({status})", details=details)
+        plan = expand_plan(Plan(steps), members) if self.reduce_symmetry else Plan(steps)
+        elapsed = time.perf_counter() - start
+        script = assemble_script(problem.domain_python, problem.instance, plan)
+        return PlanResult(plan, self.name, elapsed, script, details=details)
+
+
+@planners.register("fast-downward-opt")
+def _optimal(**options) -> FastDownwardPlanner:
+    return FastDownwardPlanner("fast-downward-opt", **options)
+
+
+@planners.register("fast-downward")
+def _satisficing(**options) -> FastDownwardPlanner:
+    return FastDownwardPlanner("fast-downward", **options)

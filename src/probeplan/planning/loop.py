@@ -1,0 +1,120 @@
+"""The replanning loop (paper Sec. 4.3): plan, validate, feed the execution result back, repeat.
+
+Round 0 is the first plan. While the validator rejects the script and replanning
+rounds remain, the planner is handed the execution result Exe: first to
+regenerate its actions (:meth:`Planner.regenerate_actions`), then to replan
+(:meth:`Planner.plan`). Each round is classified as in the paper's evaluation:
+Case I, a constraint was violated (some ``Cannot …`` line); Case II, no violation
+but the goal was not reached. Scripts that do not get that far are classified
+as ``syntax``, ``runtime`` or ``blocked``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+from ..instance import GoalTable
+from ..validation import DEFAULT_TIMEOUT_S, ScriptVerdict, validate_script
+from .base import Planner, PlanningProblem, PlanResult
+
+DEFAULT_MAX_REPLANS = 5
+
+CASE_CONSTRAINT_VIOLATED = "I"
+CASE_GOAL_NOT_REACHED = "II"
+
+
+def classify(verdict: ScriptVerdict) -> str | None:
+    """``None`` for a success, else the kind of failure."""
+    if verdict.success:
+        return None
+    if verdict.syntax_error:
+        return "syntax"
+    if verdict.blocked:
+        return "blocked"
+    if verdict.semantic_errors:
+        return CASE_CONSTRAINT_VIOLATED
+    if verdict.runtime_error:
+        return "runtime"
+    return CASE_GOAL_NOT_REACHED
+
+
+@dataclass
+class Feedback:
+    """What a planner is told about its previous round."""
+
+    round: int
+    script: str
+    verdict: ScriptVerdict
+
+    @property
+    def case(self) -> str | None:
+        return classify(self.verdict)
+
+    @property
+    def exe(self) -> str:
+        """The execution result, as the paper passes it to the replanning prompt."""
+        return self.verdict.exe
+
+
+@dataclass
+class Round:
+    number: int                 # 0: the first plan; n: the n-th replanning
+    result: PlanResult
+    verdict: ScriptVerdict
+
+    @property
+    def case(self) -> str | None:
+        return classify(self.verdict)
+
+    def to_dict(self) -> dict:
+        return {"round": self.number, "plan": self.result.steps, "planner_time_s": round(self.result.time_s, 4),
+                "case": self.case, "success": self.verdict.success,
+                "semantic_errors": self.verdict.semantic_errors, "unreached": self.verdict.unreached}
+
+
+@dataclass
+class LoopResult:
+    rounds: list[Round] = field(default_factory=list)
+
+    @property
+    def success(self) -> bool:
+        return bool(self.rounds) and self.rounds[-1].verdict.success
+
+    @property
+    def replans(self) -> int:
+        """How many replanning rounds were needed (0: the first plan passed)."""
+        return max(len(self.rounds) - 1, 0)
+
+    @property
+    def final(self) -> Round:
+        return self.rounds[-1]
+
+    def to_dict(self) -> dict:
+        return {"success": self.success, "replans": self.replans, "rounds": [r.to_dict() for r in self.rounds]}
+
+
+Validator = Callable[[str, GoalTable, float], ScriptVerdict]
+
+
+def replan_loop(planner: Planner, problem: PlanningProblem, max_replans: int = DEFAULT_MAX_REPLANS,
+                timeout: float = DEFAULT_TIMEOUT_S, validate: Validator = validate_script,
+                goal: GoalTable | None = None) -> LoopResult:
+    """Plan and validate; on failure regenerate the actions and replan, at most ``max_replans`` times.
+
+    Scripts are judged against ``goal`` (default: the instance's goal table).
+    """
+    if max_replans < 0:
+        raise ValueError("max_replans must be at least 0")
+    loop = LoopResult()
+    feedback: Feedback | None = None
+    for number in range(max_replans + 1):
+        if feedback is not None:
+            problem = planner.regenerate_actions(problem, feedback)
+        result = planner.plan(problem, feedback)
+        verdict = validate(result.script, goal or problem.instance.goal, timeout)
+        loop.rounds.append(Round(number, result, verdict))
+        if verdict.success:
+            break
+        feedback = Feedback(number, result.script, verdict)
+    return loop
