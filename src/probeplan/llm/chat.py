@@ -13,7 +13,7 @@ import abc
 import base64
 import io
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal, Sequence, Union
 

@@ -20,6 +20,7 @@ from ...model import ELASTIC_PROPERTY, ObjectName, ProbeAction, ProbeplanError, 
 from ..chat import ChatModel, ImageLike
 from ..context import irreversibility_note, possible_properties, property_definitions, quoted_list
 from ..conversation import DEFAULT_CORRECTIONS, Conversation, free_text
+from ..labeler import object_label
 from ..parsing import parse_property, section
 from ..templates import render
 
@@ -49,6 +50,7 @@ class ProbeResult:
     variant: str
     reasoning: str
     answers: tuple[str, ...]
+    label: str = ""          # image+name: the label shown to the model
 
 
 def images_of(record: ProbeRecord, views: Sequence[str] = ("side",)) -> dict[str, list]:
@@ -94,7 +96,8 @@ def probe_property(
 
     ``action`` defaults to the probing action of the name's dimension. ``label``
     (``image+name`` only) is what a classifier says the object is; without one,
-    the object's name stands in.
+    :func:`~probeplan.llm.labeler.object_label` asks a local ViT, or the object's
+    name stands in.
     """
     if variant not in VARIANTS:
         raise ProbeplanError(f"unknown probing variant {variant!r} (known: {', '.join(VARIANTS)})")
@@ -109,11 +112,12 @@ def probe_property(
     if variant in ("image", "image+name"):
         template = "probe.image" if variant == "image" else "probe.image_name"
         fields = dict(common, choices=quoted_list(allowed))
+        before = _labelled(images, ["before"], variant, {"before": "The object"})
         if variant == "image+name":
-            fields["label"] = label or name
-        parts = [render(template, **fields), *_labelled(images, ["before"], variant, {"before": "The object"})]
-        prop = chat.ask(parts, lambda t: parse_property(t, allowed))
-        return ProbeResult(prop, variant, _reasoning(chat.answers[-1]), tuple(chat.answers))
+            label = label or object_label(before[1], name)[0]
+            fields["label"] = label
+        prop = chat.ask([render(template, **fields), *before], lambda t: parse_property(t, allowed))
+        return ProbeResult(prop, variant, _reasoning(chat.answers[-1]), tuple(chat.answers), label or "")
 
     verb = {"action": action.value, "action_ing": _ING[action], "recovery": _RECOVERY[action]}
     if variant == "robot":
