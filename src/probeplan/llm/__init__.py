@@ -8,6 +8,7 @@ The stage names in :data:`STAGES` are stable: cassettes and usage reports are ke
 from .cassette import FORMAT as CASSETTE_FORMAT, RecordingChat, ReplayChat, load_cassette
 from .chat import STAGES, ChatModel, Completion, Message, PngImage, Sampling, to_png
 from .conversation import DEFAULT_CORRECTIONS, Conversation
+from .planner import LLMPlanner, plan_steps, split_domain
 from .parsing import (
     ParseFailure, extract_python, markdown_tables, normalize_name, parse_goal_table, parse_object_list, parse_property,
 )
@@ -23,11 +24,11 @@ from .usage import UsageLedger
 
 __all__ = [
     "CASSETTE_FORMAT", "DEFAULT_CORRECTIONS", "PROMPT_VERSION", "STAGES", "VARIANTS",
-    "ActionRevision", "ChatModel", "Completion", "Conversation", "LLMSpec", "Message", "ParseFailure", "PngImage",
+    "ActionRevision", "ChatModel", "LLMPlanner", "Completion", "Conversation", "LLMSpec", "Message", "ParseFailure", "PngImage",
     "ProbeResult", "RecordingChat", "ReplayChat", "Sampling", "ScriptWriter", "UsageLedger",
     "assemble_script", "chat_model_or_none", "chat_models", "create_chat_model", "extract_python",
     "generate_actions", "generate_predicates", "goal_state", "images_of", "initial_state", "load_cassette",
     "markdown_tables", "name_objects", "normalize_name", "parse_goal_table", "parse_llm_spec", "parse_object_list",
-    "parse_property", "plan_of", "probe_property", "replace_action_class", "replan_actions", "replan_plan",
+    "parse_property", "plan_of", "plan_steps", "split_domain", "probe_property", "replace_action_class", "replan_actions", "replan_plan",
     "task_plan", "to_png", "without_plan",
 ]

@@ -23,6 +23,7 @@ from pathlib import Path
 
 from ..model import ProbeplanError
 from .chat import ChatModel, Completion, Message
+from .templates import PROMPT_VERSION
 
 FORMAT = "probeplan-cassette/1"
 
@@ -107,7 +108,8 @@ class RecordingChat(ChatModel):
             "format": FORMAT,
             "responses": {},
             "exchanges": [],
-            "meta": {"backend": inner.spec, "created": datetime.now(timezone.utc).isoformat(timespec="seconds")},
+            "meta": {"backend": inner.spec, "prompts": PROMPT_VERSION,
+                     "created": datetime.now(timezone.utc).isoformat(timespec="seconds")},
         }
 
     def _complete(self, stage: str, messages: list[Message], *, images_present: bool) -> Completion:
