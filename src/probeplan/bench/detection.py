@@ -1,0 +1,112 @@
+"""``bench detection`` (paper Table 1b): are all objects of a scene found, with nothing extra?
+
+Methods: ``offline`` (our detector, scored by table position against the lab's
+layout) and the language model shown the two views annotated four ways,
+``none``, ``bb``, ``graph``, ``bb+graph`` (scored by count: the model's list
+has no positions, so a missing object is a shorter list and a hallucination a
+longer one). Missing and hallucination rates are shares of trials, as the
+paper's add up to 100 % with the success rate.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..dataset import INSTANCE_NUMBERS
+from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
+from .paper import paper
+from .plots import grouped_bars
+from .scoring import pct
+from .trial import Trial
+
+#: Our method name → the paper's name for it.
+PAPER_NAMES = {"none": "None", "bb": "BB", "graph": "Graph", "bb+graph": "BB+Graph"}
+
+
+def detection_rates(records: list[dict]) -> dict:
+    n = len(records)
+    res = [r["result"] for r in records]
+    return {
+        "trials": n,
+        "success": pct(sum(r["success"] for r in res), n),
+        "missing": pct(sum(r["missed"] > 0 for r in res), n),
+        "hallucinations": pct(sum(r["hallucinated"] > 0 for r in res), n),
+        "objects": sum(r["objects"] for r in res),
+        "missed_objects": sum(r["missed"] for r in res),
+        "hallucinated_objects": sum(r["hallucinated"] for r in res),
+    }
+
+
+@benchmarks.register("detection")
+class DetectionBenchmark(Benchmark):
+    name = "detection"
+    title = "Object detection"
+    paper_ref = "paper Table 1b"
+    offline_methods = ("offline",)
+    llm_methods = ("none", "bb", "graph", "bb+graph")
+
+    def cases(self, opts: SweepOptions) -> list[str]:
+        return [str(n) for n in (opts.instances or INSTANCE_NUMBERS)]
+
+    def unavailable(self, opts: SweepOptions) -> str | None:
+        from . import stages
+
+        return stages.perception_missing()
+
+    def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
+        from . import stages
+
+        cap = stages.capture_instance(int(trial.case), trial.scene_seed)
+        if trial.method == "offline":
+            score = stages.score_found(cap)
+            found = cap.perception.names
+        else:
+            found = stages.llm_names(trial, cap, trial.method, expected_count=None)
+            score = stages.score_found(cap, names=found)
+        n = len(cap.truth_names)
+        missed = max(0, n - len(found)) if trial.method != "offline" else score.missed
+        extra = max(0, len(found) - n) if trial.method != "offline" else score.phantoms
+        return {"instance": int(trial.case), "scene_seed": trial.scene_seed, "objects": n, "found": len(found),
+                "missed": missed, "hallucinated": extra, "success": missed == 0 and extra == 0,
+                "names": found}
+
+    def csv_fields(self, records: list[dict]) -> list[str]:
+        return ["instance", "scene_seed", "objects", "found", "missed", "hallucinated", "success", "names"]
+
+    def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
+        pp = paper("detection")
+        s = Summary(self.name)
+        rows = []
+        for m in self.methods(opts):
+            recs = [r for r in records if r["method"] == m]
+            if not recs:
+                continue
+            rates = detection_rates(recs)
+            s.metrics[m] = rates
+            p = pp.get(PAPER_NAMES.get(m, ""), {})
+            rows.append([PAPER_NAMES.get(m, m), rates["trials"], rates["success"], rates["missing"],
+                         rates["hallucinations"], p.get("success"), p.get("missing"), p.get("hallucinations")])
+        s.tables.append(Table(
+            "Detection per input variant (Table 1b)",
+            ["method", "trials", "success %", "missing %", "hallucinations %",
+             "paper: success %", "paper: missing %", "paper: hallucinations %"], rows,
+            note="`offline` is our detector (the paper has no offline row); None/BB/Graph/BB+Graph are the "
+                 "language model shown the raw, boxed, graph and boxed+graph views. Missing and hallucination "
+                 "rates are shares of trials."))
+        s.metrics["headline"] = [f"{PAPER_NAMES.get(m, m)}: success {r['success']} %"
+                                 for m, r in s.metrics.items() if isinstance(r, dict)]
+        if "offline" in s.metrics:
+            r = s.metrics["offline"]
+            s.targets.append({"target": "offline detection 100 %", "measured": f"{r['success']} %",
+                              "met": r["success"] == 100.0})
+        return s
+
+    def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
+        pp = paper("detection")
+        methods = [m for m in summary.metrics if m != "headline"]
+        groups = [PAPER_NAMES.get(m, m) for m in methods]
+        ours = {k: [summary.metrics[m][k] for m in methods] for k in ("success", "missing", "hallucinations")}
+        theirs = {k: [pp.get(PAPER_NAMES.get(m, ""), {}).get(k) for m in methods]
+                  for k in ("success", "missing", "hallucinations")}
+        return [grouped_bars(out_dir / "table1b_detection.png", "Object detection", groups, ours,
+                             paper_series=theirs, ylabel="% of trials")]

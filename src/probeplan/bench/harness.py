@@ -1,0 +1,170 @@
+"""The sweep driver: trials → executor → store → tables, plots and the report.
+
+``run_sweep`` is what every ``probeplan bench`` command calls. It builds the
+trials of the benchmarks asked for, skips those the store already has, runs the
+rest on the chosen executor, appends each record the moment it arrives, then
+writes every output from the store (so a resumed run reports the same as an
+uninterrupted one).
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+import traceback
+from contextlib import nullcontext
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..model import ProbeplanError
+from .benchmark import Benchmark, Summary, SweepOptions, get_benchmark
+from .cassettes import check_sweep_llm
+from .environment import environment
+from .executors import executors
+from .store import TrialStore
+from .trial import Trial, record
+
+
+def execute(job: tuple[str, str, SweepOptions, Trial]) -> dict:
+    """Run one trial and return its record; never raises (a failure is a record too). Runs in a worker.
+
+    ``job`` names the module that registers the benchmark, so a worker process can load it.
+    """
+    module, bench_name, opts, trial = job
+    start = time.perf_counter()
+    try:
+        importlib.import_module(module)
+        result = get_benchmark(bench_name).run_trial(trial, opts)
+        return record(trial, status="ok", result=result, wall_s=time.perf_counter() - start)
+    except ProbeplanError as e:
+        return record(trial, status="error", result=None, error=str(e), wall_s=time.perf_counter() - start)
+    except Exception as e:  # noqa: BLE001 — a bug in one trial must not lose the others
+        tb = traceback.format_exc(limit=6)
+        return record(trial, status="error", result={"traceback": tb}, error=f"{type(e).__name__}: {e}",
+                      wall_s=time.perf_counter() - start)
+
+
+@dataclass
+class BenchmarkRun:
+    benchmark: Benchmark
+    trials: list[Trial]
+    records: list[dict] = field(default_factory=list)
+    summary: Summary | None = None
+    skipped_reason: str = ""           # set when the benchmark could not run at all
+    ran: int = 0                       # trials run by this invocation
+    reused: int = 0                    # trials found finished in the store
+    trial_time_s: float = 0.0          # sum of the wall time of the trials run now
+
+    @property
+    def failed(self) -> list[dict]:
+        return [r for r in self.records if r.get("status") != "ok"]
+
+
+@dataclass
+class SweepResult:
+    out_dir: Path
+    options: SweepOptions
+    runs: list[BenchmarkRun]
+    environment: dict
+    command: str
+    wall_s: float
+    files: list[Path] = field(default_factory=list)
+
+    @property
+    def failed(self) -> int:
+        return sum(len(r.failed) for r in self.runs)
+
+    def to_dict(self) -> dict:
+        return {
+            "out_dir": str(self.out_dir),
+            "command": self.command,
+            "wall_s": round(self.wall_s, 2),
+            "options": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(self.options).items()},
+            "environment": self.environment,
+            "benchmarks": {
+                r.benchmark.name: {
+                    "trials": len(r.trials), "ran": r.ran, "reused": r.reused, "failed": len(r.failed),
+                    "trial_time_s": round(r.trial_time_s, 2), "skipped_reason": r.skipped_reason,
+                    "errors": sorted({f["error"] for f in r.failed})[:10],
+                    **(r.summary.to_dict() if r.summary else {}),
+                } for r in self.runs},
+            "files": [str(p) for p in self.files],
+        }
+
+
+def _progress(enabled: bool):
+    if not enabled:
+        return nullcontext(None)
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
+        TimeRemainingColumn
+
+    from ..cli.common import console
+
+    return Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                    TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(), console=console)
+
+
+def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: str = "local",
+              workers: int | None = None, address: str | None = None, command: str = "",
+              progress: bool = True, skip_unavailable: bool = False) -> SweepResult:
+    """Run the benchmarks ``names`` and write their outputs to ``out_dir``.
+
+    ``skip_unavailable`` (``bench all``) reports a benchmark whose stage is not installed
+    as not run instead of failing the whole sweep.
+    """
+    started = time.perf_counter()
+    out_dir = Path(out_dir)
+    if opts.uses_llm:
+        opts = SweepOptions(**{**vars(opts), "llm": check_sweep_llm(opts.llm)})
+    runs: list[BenchmarkRun] = []
+    for name in names:
+        bench = get_benchmark(name)
+        trials = bench.trials(opts)            # checks the methods and cases first
+        reason = bench.unavailable(opts)
+        if reason and not skip_unavailable:
+            raise ProbeplanError(f"bench {name}: {reason}")
+        runs.append(BenchmarkRun(bench, [] if reason else trials, skipped_reason=reason or ""))
+
+    with TrialStore(out_dir) as store, executors.create(executor, workers=workers, address=address) as ex:
+        env = environment(ex.describe(), opts.llm)
+        jobs = []
+        for run in runs:
+            for t in run.trials:
+                if store.finished(t.key):
+                    run.reused += 1
+                else:
+                    jobs.append((type(run.benchmark).__module__, run.benchmark.name, opts, t))
+        by_bench = {r.benchmark.name: r for r in runs}
+        with _progress(progress) as bar:
+            tasks = {}
+            if bar is not None:
+                for r in runs:
+                    if r.trials:
+                        tasks[r.benchmark.name] = bar.add_task(r.benchmark.name, total=len(r.trials),
+                                                               completed=r.reused)
+            try:
+                for rec in ex.map_unordered(execute, jobs):
+                    store.append(rec)
+                    run = by_bench[rec["benchmark"]]
+                    run.ran += 1
+                    run.trial_time_s += float(rec.get("wall_s", 0.0))
+                    if bar is not None:
+                        bar.advance(tasks[rec["benchmark"]])
+            except ProbeplanError:
+                raise
+            except Exception as e:  # a worker process died (e.g. a crash in native code)
+                raise ProbeplanError(f"a trial's worker stopped ({type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}); "
+                                     f"finished trials are kept in {store.path}: run the same command to resume") from None
+        for run in runs:
+            run.records = list(store.select(t.key for t in run.trials))
+
+    from .outputs import write_outputs
+
+    result = SweepResult(out_dir, opts, runs, env, command, 0.0)
+    for run in runs:
+        if run.trials:
+            ok = [r for r in run.records if r.get("status") == "ok"]
+            run.summary = run.benchmark.summarise(ok, opts)
+    result.wall_s = time.perf_counter() - started
+    result.files = write_outputs(result)
+    return result

@@ -1,0 +1,134 @@
+"""``bench naming`` (paper Table 1a): is each object's dimension and shape right?
+
+Every occurrence of every object in the chosen instances counts (184 objects
+in the 38 instances, 1840 names at T = 10). Methods: ``offline`` (perception's
+names, matched to the true objects by table position) and ``llm`` (the
+language model naming the objects from the BB+Graph views with the detected
+count, matched by the best agreement of names, since its list has no
+positions). Colour is scored too but, as in the paper, not part of the total.
+An object that got no name counts as wrong on every part.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..dataset import INSTANCE_NUMBERS
+from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
+from .paper import paper
+from .plots import grouped_bars
+from .scoring import index_order, name_parts_ok, pct
+from .trial import Trial
+
+
+def naming_rates(records: list[dict]) -> dict[str, dict]:
+    """Per paper object index: occurrences and dimension / shape / total / colour rates."""
+    per: dict[str, list[dict]] = {}
+    for r in records:
+        for o in r["result"]["objects"]:
+            per.setdefault(o["object"], []).append(o)
+    out = {}
+    for idx in sorted(per, key=index_order):
+        os_ = per[idx]
+        n = len(os_)
+        out[idx] = {"n": n, "dim": pct(sum(o["dim_ok"] for o in os_), n),
+                    "shape": pct(sum(o["shape_ok"] for o in os_), n),
+                    "total": pct(sum(o["dim_ok"] and o["shape_ok"] for o in os_), n),
+                    "color": pct(sum(o["color_ok"] for o in os_), n),
+                    "names": sorted({o["predicted"] or "(none)" for o in os_})}
+    return out
+
+
+@benchmarks.register("naming")
+class NamingBenchmark(Benchmark):
+    name = "naming"
+    title = "Object naming"
+    paper_ref = "paper Table 1a"
+    offline_methods = ("offline",)
+    llm_methods = ("llm",)
+
+    def cases(self, opts: SweepOptions) -> list[str]:
+        return [str(n) for n in (opts.instances or INSTANCE_NUMBERS)]
+
+    def unavailable(self, opts: SweepOptions) -> str | None:
+        from . import stages
+
+        return stages.perception_missing()
+
+    def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
+        from . import stages
+
+        cap = stages.capture_instance(int(trial.case), trial.scene_seed)
+        if trial.method == "offline":
+            score = stages.score_found(cap)
+        else:
+            names = stages.llm_names(trial, cap, "bb+graph", expected_count=len(cap.perception.objects))
+            score = stages.score_found(cap, names=names)
+        objects = []
+        for o in score.objects:
+            dim_ok, shape_ok, color_ok = name_parts_ok(o.truth, o.predicted)
+            objects.append({"object": stages.paper_index(o.key), "spec": o.key, "truth": o.truth,
+                            "predicted": o.predicted, "dim_ok": dim_ok, "shape_ok": shape_ok, "color_ok": color_ok})
+        return {"instance": int(trial.case), "scene_seed": trial.scene_seed, "objects": objects,
+                "missed": score.missed, "phantoms": score.phantoms,
+                "all_ok": all(o["dim_ok"] and o["shape_ok"] for o in objects)}
+
+    def csv_fields(self, records: list[dict]) -> list[str]:
+        return ["instance", "scene_seed", "all_ok", "missed", "phantoms", "objects"]
+
+    def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
+        pp = paper("naming")["objects"]
+        s = Summary(self.name)
+        methods = [m for m in self.methods(opts) if any(r["method"] == m for r in records)]
+        rates = {m: naming_rates([r for r in records if r["method"] == m]) for m in methods}
+        objects = sorted({i for r in rates.values() for i in r} | set(pp), key=index_order)
+        cols = ["object"]
+        for m in methods:
+            cols += [f"{m}: names", f"{m}: dim %", f"{m}: shape %", f"{m}: total %"]
+        cols += ["paper: dim %", "paper: shape %", "paper: total %"]
+        rows = []
+        for idx in objects:
+            row: list = [idx]
+            for m in methods:
+                r = rates[m].get(idx, {})
+                row += [r.get("n", 0), r.get("dim"), r.get("shape"), r.get("total")]
+            p = pp.get(idx, {})
+            row += [p.get("dim"), p.get("shape"), p.get("total")]
+            rows.append(row)
+        totals: list = ["all"]
+        for m in methods:
+            objs = [o for r in records if r["method"] == m for o in r["result"]["objects"]]
+            n = len(objs)
+            totals += [n, pct(sum(o["dim_ok"] for o in objs), n), pct(sum(o["shape_ok"] for o in objs), n),
+                       pct(sum(o["dim_ok"] and o["shape_ok"] for o in objs), n)]
+            s.metrics[m] = {"names": n, "total": totals[-1], "by_object": rates[m],
+                            "worst_object": min(rates[m].items(), key=lambda kv: kv[1]["total"])[0] if rates[m] else None}
+        totals += [None, None, None]
+        rows.append(totals)
+        s.tables.append(Table(
+            "Naming per object (Table 1a)", cols, rows,
+            note=f"Per object over every occurrence in the instances × trials; the paper names "
+                 f"{paper('naming')['names']} objects (184 occurrences × 10) with GPT-4o and BB+Graph detection. "
+                 "Total: dimension and shape both right. Colour is not scored in the total."))
+        s.metrics["headline"] = [f"{m}: {s.metrics[m]['total']} % of {s.metrics[m]['names']} names right; worst "
+                                 f"object {s.metrics[m]['worst_object']} "
+                                 f"({rates[m][s.metrics[m]['worst_object']]['total']} %)"
+                                 for m in methods if rates[m]]
+        if "offline" in rates and rates["offline"]:
+            worst = min(r["total"] for r in rates["offline"].values())
+            s.targets.append({"target": "offline naming ≥ 99 % on every object", "measured": f"lowest {worst} %",
+                              "met": worst >= 99.0})
+        return s
+
+    def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
+        pp = paper("naming")["objects"]
+        files = []
+        for m, met in summary.metrics.items():
+            if m == "headline":
+                continue
+            objs = sorted(set(met["by_object"]) | set(pp), key=index_order)
+            ours = {f"{m}: {k}": [met["by_object"].get(i, {}).get(k) for i in objs] for k in ("dim", "shape", "total")}
+            files.append(grouped_bars(out_dir / f"table1a_naming_{m}.png", f"Object naming ({m})", objs, ours,
+                                      paper_series={"total": [pp.get(i, {}).get("total") for i in objs]},
+                                      xlabel="object"))
+        return files

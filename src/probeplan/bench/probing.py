@@ -1,0 +1,240 @@
+"""``bench probing`` (paper Table 1c and Fig. 8): is each object's physical property decided right?
+
+Methods: ``measured`` (offline: the decision tree on what the robot measured)
+and the language model's four variants ``image``, ``image+name``, ``robot``,
+``robot+tree``. A trial lays one object on the table, finds it with perception,
+probes it with the action of its dimension and lets the method decide. Every
+method of a (case, trial index) sees the same scene seed, so they are compared
+on the same images, as in the paper.
+
+Cases: the paper's objects 1–14, plus the look-alikes A, B, C (for the methods
+the paper ran on them: robot, robot+tree, and our measured), whose experiment
+(Fig. 8) is objects 5, A, B, 7 and C. ``--objects 1,5,A`` picks paper objects;
+``--objects DIR`` probes the user's spec files instead, scored against
+``DIR/truth.yaml`` when it exists (``name: is_plastic`` lines, or
+``name: {property: is_plastic}``) and otherwise reported as decided.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from ..dataset import ground_truth, lookalikes, paper_object, paper_objects
+from ..model import ObjectName, ProbeplanError, Property
+from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
+from .paper import paper
+from .plots import grouped_bars
+from .scoring import index_order, pct
+from .trial import Trial
+
+LOOKALIKE_CASES = ("5", "A", "B", "7", "C")
+LOOKALIKE_METHODS = ("robot", "robot+tree", "measured")
+TRUTH_FILE = "truth.yaml"
+_LETTER = {Property.RIGID: "R", Property.BENDABLE: "B", Property.FOLDABLE: "F", Property.COMPRESSIBLE: "C",
+           Property.PLASTIC: "P"}
+
+
+def user_specs(directory: str | Path) -> dict[str, Path]:
+    """Spec files of a user directory by name (file stem); the truth file is not a spec."""
+    d = Path(directory)
+    specs = {p.stem: p for p in sorted(d.glob("*.y*ml")) if p.name not in (TRUTH_FILE, "truth.yml")}
+    if not specs:
+        raise ProbeplanError(f"--objects {d}: no object spec files (*.yaml) in the directory")
+    return specs
+
+
+def user_truth(directory: str | Path) -> dict[str, Property]:
+    """``DIR/truth.yaml``: object name → true property (empty when the file is absent)."""
+    path = Path(directory) / TRUTH_FILE
+    if not path.exists():
+        return {}
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as e:
+        raise ProbeplanError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
+    data = data.get("labels", data) if isinstance(data, dict) else data
+    if not isinstance(data, dict):
+        raise ProbeplanError(f"{path}: expected 'name: property' lines")
+    out = {}
+    for name, v in data.items():
+        prop = v.get("property") if isinstance(v, dict) else v
+        if not isinstance(prop, str):
+            raise ProbeplanError(f"{path}: {name}: expected a property such as is_plastic")
+        out[str(name)] = Property.parse(prop)
+    return out
+
+
+@benchmarks.register("probing")
+class ProbingBenchmark(Benchmark):
+    name = "probing"
+    title = "Property probing"
+    paper_ref = "paper Table 1c and Fig. 8"
+    offline_methods = ("measured",)
+    llm_methods = ("image", "image+name", "robot", "robot+tree")
+
+    def cases(self, opts: SweepOptions) -> list[str]:
+        if opts.objects_dir:
+            return list(user_specs(opts.objects_dir))
+        if opts.objects:
+            for i in opts.objects:
+                paper_object(i)     # a clear error for an unknown index
+            return list(opts.objects)
+        return [o.index for o in paper_objects()] + [o.index for o in lookalikes()]
+
+    def variant(self, opts: SweepOptions) -> str:
+        return f"objects={opts.objects_dir}" if opts.objects_dir else ""
+
+    def trials(self, opts: SweepOptions) -> list[Trial]:
+        explicit = bool(opts.objects or opts.objects_dir)
+        lookalike_ids = {o.index for o in lookalikes()}
+        return [t for t in super().trials(opts)
+                if explicit or t.case not in lookalike_ids or t.method in LOOKALIKE_METHODS]
+
+    def unavailable(self, opts: SweepOptions) -> str | None:
+        from . import stages
+
+        return stages.probing_missing(self.methods(opts))
+
+    # ---- one trial -------------------------------------------------------------------------------
+    def _object(self, trial: Trial, opts: SweepOptions) -> tuple[str, str | None, Property | None]:
+        """(spec reference, the object's name when known, the true property when known)."""
+        if opts.objects_dir:
+            spec = user_specs(opts.objects_dir)[trial.case]
+            return str(spec), None, user_truth(opts.objects_dir).get(trial.case)
+        o = paper_object(trial.case)
+        return o.spec, o.name, ground_truth()[o.spec]
+
+    def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
+        from . import stages
+
+        spec, name, truth = self._object(trial, opts)
+        probe = stages.probe_object(spec, trial.scene_seed, name=name)
+        decided = stages.decide_property(trial, probe)
+        return {
+            "object": trial.case, "spec": Path(spec).stem, "name": probe.name, "action": probe.action,
+            "truth": truth.value if truth else None, "decided": decided.value,
+            "correct": None if truth is None else decided == truth, "scene_seed": trial.scene_seed,
+            "probe_wall_s": round(probe.wall_s, 3),
+        }
+
+    def csv_fields(self, records: list[dict]) -> list[str]:
+        return ["object", "spec", "name", "action", "truth", "decided", "correct", "scene_seed", "probe_wall_s"]
+
+    # ---- aggregation -----------------------------------------------------------------------------
+    @staticmethod
+    def _accuracy(records: list[dict], method: str, cases) -> tuple[float | None, int]:
+        rs = [r for r in records if r["method"] == method and r["case"] in cases and r["result"]["correct"] is not None]
+        return pct(sum(bool(r["result"]["correct"]) for r in rs), len(rs)), len(rs)
+
+    def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
+        s = Summary(self.name)
+        methods = [m for m in self.methods(opts) if any(r["method"] == m for r in records)]
+        if opts.objects_dir:
+            self._user_table(s, records, methods, opts)
+            return s
+        pp = paper("probing")
+        cases = sorted({r["case"] for r in records}, key=index_order)
+        main = [c for c in cases if c.isdigit()]
+        truth = ground_truth()
+        rows = []
+        for c in main:
+            o = paper_object(c)
+            row: list = [c, ObjectName.parse(o.name).dimension.value[0], _LETTER[truth[o.spec]]]
+            row += [self._accuracy(records, m, {c})[0] for m in methods]
+            row += [pp["objects"].get(c, {}).get(m) for m in pp["methods"]]
+            rows.append(row)
+        overall = {m: self._accuracy(records, m, set(main)) for m in methods}
+        rows.append(["all", "", ""] + [overall[m][0] for m in methods] + [pp["overall"][m] for m in pp["methods"]])
+        if main:
+            s.tables.append(Table(
+                "Probing accuracy per object (Table 1c)",
+                ["object", "dim", "property"] + [f"{m} %" for m in methods] + [f"paper: {m} %" for m in pp["methods"]],
+                rows, note="Accuracy over the trials of each object (R rigid, B bendable, F foldable, C compressible, "
+                           "P plastic). `measured` is our offline method; the paper has no offline column."))
+        s.metrics["overall"] = {m: {"accuracy": overall[m][0], "trials": overall[m][1]} for m in methods}
+        s.metrics["by_object"] = {c: {m: self._accuracy(records, m, {c})[0] for m in methods} for c in cases}
+        self._lookalike_table(s, records, methods, cases)
+        s.metrics["headline"] = [f"{m}: {overall[m][0]} % over {overall[m][1]} trials of objects 1–14"
+                                 for m in methods if overall[m][1]]
+        if "measured" in methods and overall["measured"][1]:
+            acc = overall["measured"][0]
+            s.targets.append({"target": "measured ≥ 98 % overall (objects 1–14)", "measured": f"{acc} %",
+                              "met": acc is not None and acc >= 98.0})
+        return s
+
+    def _lookalike_table(self, s: Summary, records: list[dict], methods: list[str], cases: list[str]) -> None:
+        pl = paper("lookalikes")
+        present = [c for c in LOOKALIKE_CASES if c in cases]
+        ms = [m for m in methods if m in LOOKALIKE_METHODS]
+        if not present or not ms:
+            return
+        truth = ground_truth()
+        rows = []
+        for c in present:
+            o = paper_object(c)
+            rows.append([c, o.name, _LETTER[truth[o.spec]]] + [self._accuracy(records, m, {c})[0] for m in ms] + [None])
+        groups = [("3D (5, A, B)", {"5", "A", "B"}), ("2D (7, C)", {"7", "C"}), ("all five", set(LOOKALIKE_CASES))]
+        paper_col = {"3D (5, A, B)": ", ".join(f"{m} {v}" for m, v in pl["three_d"].items()),
+                     "all five": f"{pl['overall']} (both methods)"}
+        for label, ids in groups:
+            rows.append([label, "", ""] + [self._accuracy(records, m, ids)[0] for m in ms] + [paper_col.get(label)])
+        s.tables.append(Table(
+            "Look-alike objects (Fig. 8)", ["object", "name", "property"] + [f"{m} %" for m in ms] + ["paper %"], rows,
+            note="Objects 5, A, B look alike (white_3D_cylinder), as do 7 and C (yellow_2D_rectangle). "
+                 "The paper gives aggregates only."))
+        s.metrics["lookalikes"] = {m: self._accuracy(records, m, set(present))[0] for m in ms}
+        if "measured" in ms:
+            acc = s.metrics["lookalikes"]["measured"]
+            s.targets.append({"target": "measured ≥ 98 % on the look-alikes", "measured": f"{acc} %",
+                              "met": acc is not None and acc >= 98.0})
+
+    def _user_table(self, s: Summary, records: list[dict], methods: list[str], opts: SweepOptions) -> None:
+        truth = user_truth(opts.objects_dir)
+        rows = []
+        for c in sorted({r["case"] for r in records}):
+            row: list = [c, truth[c].value if c in truth else "(unknown)"]
+            for m in methods:
+                rs = [r for r in records if r["method"] == m and r["case"] == c]
+                if c in truth:
+                    row.append(self._accuracy(records, m, {c})[0])
+                else:
+                    counts: dict[str, int] = {}
+                    for r in rs:
+                        counts[r["result"]["decided"]] = counts.get(r["result"]["decided"], 0) + 1
+                    row.append(", ".join(f"{k} ×{v}" for k, v in sorted(counts.items())))
+            rows.append(row)
+        s.tables.append(Table(f"Your objects ({opts.objects_dir})", ["object", "truth"] + methods, rows,
+                              note=f"Accuracy % where {TRUTH_FILE} gives the truth; otherwise what was decided, "
+                                   "with counts."))
+        s.metrics["overall"] = {m: {"accuracy": self._accuracy(records, m, set(truth))[0]} for m in methods}
+        s.metrics["headline"] = [f"{m}: {v['accuracy']} % on objects with a known truth"
+                                 for m, v in s.metrics["overall"].items()]
+
+    def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
+        if "by_object" not in summary.metrics:
+            return []
+        pp = paper("probing")
+        files = []
+        overall = summary.metrics["overall"]
+        methods = list(overall)
+        allm = list(dict.fromkeys(pp["methods"] + methods))
+        files.append(grouped_bars(
+            out_dir / "fig7c_probing_overall.png", "Property probing, objects 1–14", allm,
+            {"ours": [overall.get(m, {}).get("accuracy") for m in allm]},
+            paper_series={"published": [pp["overall"].get(m) for m in allm]}, ylabel="accuracy (%)"))
+        main = [c for c in summary.metrics["by_object"] if c.isdigit()]
+        if main:
+            files.append(grouped_bars(
+                out_dir / "table1c_probing_by_object.png", "Property probing per object", main,
+                {m: [summary.metrics["by_object"][c].get(m) for c in main] for m in methods},
+                ylabel="accuracy (%)", xlabel="object"))
+        look = [c for c in LOOKALIKE_CASES if c in summary.metrics["by_object"]]
+        ms = [m for m in methods if m in LOOKALIKE_METHODS]
+        if look and ms:
+            files.append(grouped_bars(
+                out_dir / "fig8b_lookalikes.png", "Look-alike objects", look,
+                {m: [summary.metrics["by_object"][c].get(m) for c in look] for m in ms},
+                ylabel="accuracy (%)", xlabel="object"))
+        return files

@@ -1,0 +1,233 @@
+"""The benchmarks' one door to the other stages of the pipeline.
+
+Each benchmark needs some stage's public API (the planning loop, the lab,
+perception, the language-model stages, the prober). They are reached only from
+here, so a missing stage shows up as one clear "not available" reason for the
+benchmark that needs it, and the scoring code does not depend on how the stages
+are built. Expensive objects (the simulator and its renderer) are made once per
+worker process.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+from ..dataset import lookalikes, paper_objects
+from ..model import ProbeplanError, Task
+from .cassettes import trial_llm
+from .trial import Trial
+
+
+def _missing(*modules: str) -> str | None:
+    for mod in modules:
+        try:
+            importlib.import_module(mod)
+        except ImportError as e:
+            return f"needs {mod}, which cannot be imported here ({e})"
+    return None
+
+
+def chat_model(trial: Trial):
+    """The chat model of an LLM trial (its own cassette under record:/replay:)."""
+    from ..llm.spec import create_chat_model
+
+    return create_chat_model(trial_llm(trial.llm, trial))
+
+
+@lru_cache
+def _paper_index_by_spec() -> dict[str, str]:
+    return {o.spec: o.index for o in paper_objects() + lookalikes()}
+
+
+def paper_index(spec: str) -> str:
+    """The paper's index (1–14, A–C) of a library spec, or the spec name for any other object."""
+    return _paper_index_by_spec().get(spec, spec)
+
+
+# ------------------------------------------------------------------------------------------------ planning
+
+def planning_missing() -> str | None:
+    return _missing("probeplan.planning.loop")
+
+
+#: Our planning method → the planner registered in probeplan.planning.
+PLANNERS = {"offline": "fast-downward-opt", "llm": "llm"}
+
+
+@lru_cache(maxsize=4)
+def _offline_planner(name: str):
+    from ..planning import create_planner
+
+    return create_planner(name)
+
+
+def _planner(trial: Trial):
+    from ..planning import create_planner
+
+    if trial.method == "offline":
+        return _offline_planner(PLANNERS["offline"]), None
+    model = chat_model(trial)
+    return create_planner(PLANNERS[trial.method], model=model), model
+
+
+def plan_with_replanning(task: Task, trial: Trial, *, max_replans: int) -> list[dict]:
+    """Run the replanning loop on ``task`` with the trial's planner; one dict per round.
+
+    Each round: ``round``, ``case`` (None for success, "I", "II", or why the script did not run:
+    "syntax", "runtime", "blocked"), ``plan_length``, ``plan``, ``semantic_errors``, ``planner_time_s``.
+    """
+    from ..planning import PlanningProblem, replan_loop
+
+    planner, model = _planner(trial)
+    try:
+        loop = replan_loop(planner, PlanningProblem.from_task(task), max_replans=max_replans)
+    finally:
+        if model is not None:
+            model.close()
+    rounds = []
+    for rd in loop.rounds:
+        d = rd.to_dict()
+        rounds.append({"round": d["round"], "case": d["case"], "plan_length": len(d["plan"]), "plan": d["plan"],
+                       "semantic_errors": d.get("semantic_errors", []), "planner_time_s": d["planner_time_s"]})
+    return rounds
+
+
+# ------------------------------------------------------------------------------------------------ scenes
+
+def perception_missing() -> str | None:
+    return _missing("probeplan.lab", "probeplan.reasoner.perception")
+
+
+@lru_cache(maxsize=1)
+def _lab():
+    from ..lab import labs
+
+    return labs.create("mujoco")
+
+
+@dataclass
+class SceneCapture:
+    """One laid-out scene: what the cameras saw, what perception found, and the truth to score against."""
+
+    views: Any                     # lab.base.Views
+    background: Any
+    perception: Any                # reasoner.perception.Perception
+    truth_specs: list[str]         # per true object, in scene order
+    truth_names: list[str]
+    truth_positions: list[tuple[float, float]]
+
+
+def capture_instance(number: int, seed: int) -> SceneCapture:
+    """Lay out paper instance ``number`` with ``seed``, capture it and run offline perception on it."""
+    from ..dataset import instance_objects
+    from ..lab.base import LabScene
+    from ..reasoner.perception import perceive
+
+    objs = instance_objects(number)
+    lab = _lab()
+    lab.setup(LabScene([o.spec for o in objs], name=f"instance_{number}"), seed=seed)
+    views, background = lab.capture(), lab.capture_background()
+    layout = lab.layout()
+    by_spec = {o.spec: o.name for o in objs}
+    return SceneCapture(views, background, perceive(views, background),
+                        [l.spec for l in layout], [by_spec[l.spec] for l in layout],
+                        [tuple(l.position) for l in layout])
+
+
+@dataclass(frozen=True)
+class _Named:
+    """A found object known only by its name (a language model's answer has no positions)."""
+
+    name: str
+    position: tuple[float, float] | None = None
+
+
+def score_found(capture: SceneCapture, found: list[Any] | None = None, names: list[str] | None = None):
+    """Score perception's objects by position, or a list of names by the best agreement of names."""
+    from ..reasoner.perception import score_scene
+
+    if names is not None:
+        return score_scene([_Named(n) for n in names], capture.truth_names, keys=capture.truth_specs)
+    return score_scene(found if found is not None else capture.perception.objects, capture.truth_names,
+                       truth_positions=capture.truth_positions, keys=capture.truth_specs)
+
+
+#: Our variant names → what name_objects is told is drawn on the annotated views.
+OVERLAYS = {"none": frozenset(), "bb": frozenset({"boxes"}), "graph": frozenset({"graph"}),
+            "bb+graph": frozenset({"boxes", "graph"})}
+
+
+def llm_names(trial: Trial, capture: SceneCapture, variant: str, *, expected_count: int | None) -> list[str]:
+    """The language model's object names for a scene shown with ``variant`` annotations."""
+    from ..llm.stages import name_objects
+
+    model = chat_model(trial)
+    try:
+        return name_objects(model, capture.perception.annotated(variant), capture.views.images,
+                            overlays=OVERLAYS[variant], expected_count=expected_count)
+    finally:
+        model.close()
+
+
+# ------------------------------------------------------------------------------------------------ probing
+
+#: Where the offline prober lives (the decision tree on measured deformation and recovery).
+MEASURED_MODULE = "probeplan.reasoner.probing"
+
+
+def probing_missing(methods: list[str]) -> str | None:
+    mods = ["probeplan.lab", "probeplan.reasoner.perception", "probeplan.lab.probing"]
+    if "measured" in methods:
+        mods.append(MEASURED_MODULE)
+    return _missing(*mods)
+
+
+@dataclass
+class ProbeOutcome:
+    name: str                      # the object's name (the paper's, or perception's for a user object)
+    action: str
+    target: Any                    # lab.base.ProbeTarget, from perception
+    record: Any                    # lab.base.ProbeRecord
+    wall_s: float
+
+
+def probe_object(spec: str, seed: int, *, name: str | None = None) -> ProbeOutcome:
+    """Lay one object on the table, find it with perception and probe it with its dimension's action."""
+    import time
+
+    from ..lab.base import LabScene
+    from ..model import ObjectName, ProbeAction
+    from ..reasoner.perception import perceive
+
+    t0 = time.perf_counter()
+    lab = _lab()
+    lab.setup(LabScene([spec], name="probe"), seed=seed)
+    found = perceive(lab.capture(), lab.capture_background()).objects
+    if not found:
+        raise ProbeplanError(f"perception found no object on the table for {spec}")
+    obj = max(found, key=lambda o: o.extent[0] * o.extent[1])   # the object, not a stray fragment
+    name = name or obj.name
+    action = ProbeAction.for_dimension(ObjectName.parse(name).dimension)
+    target = obj.probe_target()
+    record = lab.probe(target, action)
+    return ProbeOutcome(name, action.value, target, record, time.perf_counter() - t0)
+
+
+def decide_property(trial: Trial, probe: ProbeOutcome):
+    """The property the trial's method decides from the probe."""
+    from ..model import ProbeAction
+
+    if trial.method == "measured":
+        mod = importlib.import_module(MEASURED_MODULE)
+        return mod.decide(probe.record, probe.name)
+    from ..llm.stages import images_of, probe_property
+
+    model = chat_model(trial)
+    try:
+        return probe_property(model, trial.method, images_of(probe.record), probe.name,
+                              ProbeAction(probe.action)).property
+    finally:
+        model.close()
