@@ -178,3 +178,26 @@ def test_an_unreachable_server_is_a_clear_error(monkeypatch):
     monkeypatch.delenv("OPENAI_API_KEY", raising=False)
     with pytest.raises(ProbeplanError, match=r"failed after 2 attempt\(s\): APIConnectionError"):
         model("openai:m?timeout=1&retries=1&backoff=0").complete("probe", [Message.user("q")])
+
+
+def test_the_planning_path_over_http_recorded_then_replayed(server, tmp_path):
+    from pathlib import Path
+
+    from probeplan import dataset
+    from probeplan.llm import ScriptWriter
+
+    answers = json.loads((Path(__file__).parent / "fixtures" / "cassettes" / "instance15.json").read_text())
+    order = ["predicates", "actions", "actions", "initial_state", "goal_state", "task_plan", "task_plan"]
+    queues = {s: list(a) for s, a in answers["responses"].items()}
+    server.behaviours = [("ok", queues[s].pop(0), 100 + i, 10) for i, s in enumerate(order)]
+    task = dataset.instance_task(15)
+    cassette = tmp_path / "run.json"
+    live = create_chat_model(f"record:{cassette}=openai:local-model?timeout=5")
+    script = ScriptWriter(live, task).write()
+    assert len(server.requests) == 7 and 'if __name__ == "__main__":' in script
+    recorded = json.loads(cassette.read_text())
+    assert [len(recorded["responses"][s]) for s in ("predicates", "actions", "task_plan")] == [1, 2, 2]
+    assert recorded["meta"]["backend"] == "openai:local-model"
+    replayed = create_chat_model(f"replay:{cassette}")
+    assert ScriptWriter(replayed, task).write() == script
+    assert replayed.usage_report()["tokens_in"] == live.usage_report()["tokens_in"] == sum(100 + i for i in range(7))
