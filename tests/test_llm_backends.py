@@ -1,6 +1,7 @@
 """Spec strings, message encoding, cassettes (replay and record) and the usage ledger — no network."""
 
 import base64
+import re
 import io
 import json
 
@@ -202,3 +203,14 @@ def test_usage_ledger_report_shape(tmp_path):
                  "by_stage": {"probe": {"calls": 2, "tokens_in": 40, "tokens_out": 10, "corrections": 1},
                               "goal_state": {"calls": 1, "tokens_in": 10, "tokens_out": 5, "corrections": 0}}}
     assert set(r["by_stage"]) <= set(STAGES)
+
+
+@pytest.mark.parametrize("url, message", [
+    ("localhost:8000/v1", "must start with http:// or https://"),
+    ("http://[::1", "cannot use the openai endpoint"),
+])
+def test_a_malformed_base_url_is_a_one_line_error(monkeypatch, url, message):
+    monkeypatch.delenv("OPENAI_API_KEY", raising=False)
+    monkeypatch.setenv("OPENAI_BASE_URL", url)
+    with pytest.raises(ProbeplanError, match=re.escape(message)):
+        create_chat_model("openai:local")

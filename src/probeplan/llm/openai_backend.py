@@ -53,8 +53,13 @@ class OpenAIChat(ChatModel):
                     "the openai backend needs OPENAI_API_KEY, or OPENAI_BASE_URL for an OpenAI-compatible local server")
             key = LOCAL_SERVER_KEY
         self.base_url = base or "https://api.openai.com/v1"
+        if not self.base_url.startswith(("http://", "https://")):
+            raise ProbeplanError(f"OPENAI_BASE_URL {self.base_url!r} must start with http:// or https://")
         self._openai = openai
-        self._client = openai.OpenAI(api_key=key, base_url=self.base_url, timeout=timeout_s, max_retries=0)
+        try:
+            self._client = openai.OpenAI(api_key=key, base_url=self.base_url, timeout=timeout_s, max_retries=0)
+        except Exception as e:  # the SDK and its HTTP client raise their own types for a malformed URL
+            raise ProbeplanError(f"cannot use the openai endpoint {self.base_url!r}: {_describe(e)}") from None
 
     def _request(self, messages: list[Message], images_present: bool) -> dict:
         s = self.sampling
@@ -95,7 +100,10 @@ class OpenAIChat(ChatModel):
             start = time.perf_counter()
             try:
                 response = self._client.chat.completions.create(**request)
-            except self._openai.OpenAIError as exc:
+            except Exception as exc:
+                if not isinstance(exc, self._openai.OpenAIError):
+                    raise ProbeplanError(f"stage {stage}: the request to {self.base_url} failed: "
+                                         f"{_describe(exc)}") from None
                 if not self._retryable(exc):
                     raise ProbeplanError(f"stage {stage}: {self.spec} at {self.base_url} refused the request: "
                                          f"{_describe(exc)}") from None
