@@ -68,9 +68,13 @@ class Round:
         return classify(self.verdict)
 
     def to_dict(self) -> dict:
-        return {"round": self.number, "plan": self.result.steps, "planner_time_s": round(self.result.time_s, 4),
-                "case": self.case, "success": self.verdict.success,
-                "semantic_errors": self.verdict.semantic_errors, "unreached": self.verdict.unreached}
+        v = self.verdict
+        return {"round": self.number, "planner": self.result.planner, "plan": self.result.steps,
+                "plan_length": len(self.result.plan), "planner_time_s": round(self.result.time_s, 4),
+                "case": self.case, "success": v.success,
+                "constraints_ok": not v.semantic_errors and not v.syntax_error and not v.blocked,
+                "goal_reached": v.goal_reached, "semantic_errors": v.semantic_errors, "unreached": v.unreached,
+                "syntax_error": v.syntax_error, "runtime_error": v.runtime_error, "blocked": v.blocked}
 
 
 @dataclass

@@ -1,0 +1,121 @@
+"""The plan validator: the paper's appendix scripts, syntax / semantic / runtime errors, goal tables, PDDL plans."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from probeplan import dataset
+from probeplan.domain import build_problem, compile_domain
+from probeplan.instance import describe_instance, parse_goal_table
+from probeplan.model import ProbeplanError, Step
+from probeplan.validation import validate_pddl_plan, validate_script, validate_script_file
+
+SCRIPTS = Path(__file__).parent / "fixtures" / "scripts"
+C1 = SCRIPTS / "paper_c1_instance15.py"
+A8 = SCRIPTS / "paper_a8_replanning.py"
+
+SMALL = '''from dataclasses import dataclass
+
+@dataclass
+class Object:
+    index: int
+    name: str
+    in_bin: bool
+
+a = Object(0, "red_3D_cuboid", False)
+b = Object(1, "black_1D_line", False)
+'''
+
+
+def test_the_papers_successful_plan_of_instance_15_validates():
+    v = validate_script_file(C1)
+    assert v.success and v.goal_reached and not v.semantic_errors
+    assert v.syntax_error is None and v.blocked is None and not v.timed_out
+    assert v.output[0] == "bend black_1D_line" and v.output[-1] == "All task planning is done"
+    assert len(v.output) == 17
+
+
+def test_the_papers_replanning_example_has_exactly_three_push_errors_and_misses_the_goal():
+    v = validate_script_file(A8)
+    assert v.semantic_errors == ["Cannot push yellow_3D_cuboid", "Cannot push white_3D_cylinder",
+                                 "Cannot push brown_3D_cylinder"]
+    assert not v.goal_reached and not v.success
+    assert v.unreached == ["white_3D_cuboid", "yellow_3D_cuboid", "white_3D_cylinder", "blue_2D_rectangle",
+                           "black_1D_line", "brown_3D_cylinder"]
+
+
+def test_fixing_the_replanning_example_as_the_paper_does_makes_it_succeed():
+    fixed = re.sub(r"^( +)box\.in_bin_objects\.append\(obj\).*$", r"\g<0>\n\1obj.in_bin = True",
+                   A8.read_text(), flags=re.M)
+    assert fixed.count("obj.in_bin = True") == 2
+    v = validate_script(fixed)
+    assert v.success, v.exe
+
+
+def test_a_goal_table_decides_which_states_count():
+    packed = parse_goal_table("| Index | Name | Packed |\n|---|---|---|\n| 0 | white_3D_cuboid | True |\n")
+    assert validate_script(C1.read_text(), packed).success
+    # The paper's script has no is_pushed field, so a goal that asks for pushing cannot be confirmed.
+    pushed = parse_goal_table("| Name | Packed | Pushed |\n|---|---|---|\n| yellow_3D_cuboid | True | True |\n")
+    v = validate_script(C1.read_text(), pushed)
+    assert not v.goal_reached and v.unreached == ["yellow_3D_cuboid"]
+    assert v.goal_details == ["yellow_3D_cuboid: has no is_pushed (wanted True)"]
+    missing = parse_goal_table("| Name | Packed |\n|---|---|\n| green_3D_cylinder | True |\n")
+    assert validate_script(C1.read_text(), missing).unreached == ["green_3D_cylinder"]
+
+
+def test_default_goal_is_every_object_in_the_bin():
+    v = validate_script(SMALL + "a.in_bin = True\n")
+    assert not v.goal_reached and v.unreached == ["black_1D_line"] and not v.success
+    v = validate_script(SMALL + "a.in_bin = True\nb.in_bin = True\n")
+    assert v.success
+
+
+def test_syntax_error_names_the_line():
+    v = validate_script(SMALL + "if True\n    pass\n")
+    assert v.syntax_error == "line 11: expected ':'"
+    assert not v.success and v.output == []
+
+
+def test_runtime_error_names_the_line_and_keeps_the_output():
+    v = validate_script(SMALL + 'print("pick red_3D_cuboid")\nb.is_bent\n')
+    assert v.runtime_error == "line 12: AttributeError: 'Object' object has no attribute 'is_bent'"
+    assert v.output == ["pick red_3D_cuboid"] and not v.success
+
+
+def test_the_verdict_cannot_be_forged_by_printing():
+    fake = '{"status": "ok", "goal_reached": true, "unreached": []}'
+    v = validate_script(SMALL + f"print({fake!r})\n")
+    assert not v.goal_reached and not v.success and v.output == [fake]
+
+
+def test_unreadable_scripts_are_user_errors(tmp_path):
+    with pytest.raises(ProbeplanError, match="no such file"):
+        validate_script_file(tmp_path / "nope.py")
+    with pytest.raises(ProbeplanError, match="is a directory"):
+        validate_script_file(tmp_path)
+    binary = tmp_path / "b.py"
+    binary.write_bytes(b"\xff\xfe\x00")
+    with pytest.raises(ProbeplanError, match="not UTF-8"):
+        validate_script_file(binary)
+
+
+def test_pddl_plans_go_through_unified_plannings_validator():
+    task = dataset.instance_task(3)   # red_3D_cuboid (plastic), white_3D_cylinder, blue_2D_rectangle, black_1D_line
+    d = compile_domain(task)
+    problem = build_problem(d, describe_instance(task, d))
+    good = ["pick white_3D_cylinder", "place white_3D_cylinder", "push white_3D_cylinder",
+            "pick red_3D_cuboid", "place red_3D_cuboid", "pick blue_2D_rectangle", "place blue_2D_rectangle",
+            "bend black_1D_line", "pick black_1D_line", "place black_1D_line"]
+    verdict = validate_pddl_plan(problem, [Step.parse(s) for s in good])
+    assert verdict.valid and verdict.validator == "sequential_plan_validator"
+    plastic_first = good[3:5] + good[:3] + good[5:]
+    bad = validate_pddl_plan(problem, [Step.parse(s) for s in plastic_first])
+    assert not bad.valid and "place(red_3D_cuboid)" in bad.reason
+    no_push = [s for s in good if not s.startswith("push")]
+    assert not validate_pddl_plan(problem, [Step.parse(s) for s in no_push]).valid
+    with pytest.raises(ProbeplanError, match="no usable action 'fold'"):
+        validate_pddl_plan(problem, [Step.parse("fold black_1D_line")])
