@@ -70,7 +70,7 @@ def _planner(trial: Trial):
     if trial.method == "offline":
         return _offline_planner(PLANNERS["offline"]), None
     model = chat_model(trial)
-    return create_planner(PLANNERS[trial.method], model=model), model
+    return create_planner(PLANNERS[trial.method], chat=model), model
 
 
 def plan_with_replanning(task: Task, trial: Trial, *, max_replans: int) -> list[dict]:
@@ -83,7 +83,10 @@ def plan_with_replanning(task: Task, trial: Trial, *, max_replans: int) -> list[
 
     planner, model = _planner(trial)
     try:
-        loop = replan_loop(planner, PlanningProblem.from_task(task), max_replans=max_replans)
+        problem = PlanningProblem.from_task(task)
+        if hasattr(planner, "prepare"):      # a planner that writes its own domain and goal first
+            problem = planner.prepare(problem)
+        loop = replan_loop(planner, problem, max_replans=max_replans)
     finally:
         if model is not None:
             model.close()
