@@ -28,8 +28,11 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e '.[test]'
 	@touch $(STAMP)
 
+# For now: plan paper instance 15 (the appendix example), write its paper-style script and PDDL to
+# out/demo, and run the script through the sandboxed validator.
 demo: setup
-	$(VENV)/bin/probeplan demo --out out/demo
+	$(VENV)/bin/probeplan plan --instance 15 --out out/demo
+	$(VENV)/bin/probeplan validate out/demo/plan.py --goal out/demo/goal.md
 
 test: setup
 	@$(PY) -m pytest -q; rc=$$?; \

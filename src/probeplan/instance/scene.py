@@ -19,7 +19,7 @@ from typing import Any
 
 import yaml
 
-from ..model import DEFAULT_INSTRUCTION, ProbeplanError, Property, SceneObject, Task
+from ..model import DEFAULT_INSTRUCTION, ObjectName, ProbeplanError, Property, SceneObject, Task
 
 _OBJECT_KEYS = {"name", "properties"}
 
@@ -48,6 +48,10 @@ def parse_scene(data: Any, source: str = "scene") -> Task:
         name = item.get("name")
         if not isinstance(name, str):
             raise ProbeplanError(f"{where}: 'name' must be a string")
+        try:
+            ObjectName.parse(name)
+        except ProbeplanError as e:
+            raise ProbeplanError(f"{where}: {e}") from None
         props = item.get("properties")
         if not isinstance(props, list) or not all(isinstance(p, str) for p in props):
             raise ProbeplanError(f"{where} ({name}): 'properties' must be a list of strings")
