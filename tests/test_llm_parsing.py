@@ -196,3 +196,52 @@ def test_syntax_error_and_missing_code_are_failures():
 def test_code_blocks_keep_languages():
     blocks = code_blocks("```text\nhello\n```\n~~~python\nz = 0\n~~~\n")
     assert blocks == [("text", "hello"), ("python", "z = 0")]
+
+
+def test_mangled_answers_fail_only_as_parse_failures():
+    """Real answers cut short, with lines dropped or fences broken: every parser either succeeds or raises
+    ParseFailure (which becomes a correction), never anything else."""
+    import json
+    import random
+    from pathlib import Path
+
+    from probeplan import dataset
+    from probeplan.llm.script import (
+        check_action_class, check_instantiations, check_object_classes, check_plan_block, object_schema,
+    )
+
+    objects = dataset.instance_task(15).objects
+    names = [o.name for o in objects]
+    cassette = json.loads((Path(__file__).parent / "fixtures" / "cassettes" / "instance15_replan.json").read_text())
+    answers = [a for stage in cassette["responses"].values() for a in stage]
+    obj_src = check_object_classes(extract_python(cassette["responses"]["predicates"][0], wants=("class Object",)),
+                                   objects)
+    schema = object_schema(obj_src)
+    parsers = [
+        parse_object_list, parse_property, lambda t: parse_goal_table(t, names),
+        lambda t: check_object_classes(extract_python(t, wants=("class Object", "class Box")), objects),
+        lambda t: check_action_class(extract_python(t, wants=("def pick",))),
+        lambda t: check_instantiations(extract_python(t, wants=("Object(",)), objects, schema),
+        lambda t: check_plan_block(extract_python(t, wants=("__main__",))),
+    ]
+    rng = random.Random(5)
+    outcomes = {"ok": 0, "failure": 0}
+    for _ in range(300):
+        lines = rng.choice(answers).splitlines()
+        op = rng.randrange(4)
+        if op == 0:
+            lines = lines[:rng.randrange(len(lines) + 1)]
+        elif op == 1:
+            lines = [ln for ln in lines if rng.random() > 0.2]
+        elif op == 2:
+            lines = [ln.replace("```", rng.choice(["", "``", "'''", "~~~"])) for ln in lines]
+        else:
+            lines = [ln[:rng.randrange(len(ln) + 1)] if rng.random() < 0.3 else ln for ln in lines]
+        text = "\n".join(lines)
+        for parse in parsers:
+            try:
+                parse(text)
+                outcomes["ok"] += 1
+            except ParseFailure:
+                outcomes["failure"] += 1
+    assert outcomes["ok"] > 50 and outcomes["failure"] > 50

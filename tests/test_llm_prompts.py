@@ -91,3 +91,10 @@ def test_worked_examples_are_answers_the_parsers_accept():
     # the pick example is a single method: it must wrap into the skeleton only when all five are there
     with pytest.raises(Exception, match="no class Action"):
         check_action_class(extract_python(_example("actions.code"), wants=("def pick",)))
+
+
+def test_stage_view_and_phase_names_are_the_labs():
+    from probeplan.lab.base import PHASES, VIEWS
+    from probeplan.llm.stages import naming, probing
+
+    assert naming.VIEWS == VIEWS and probing.PHASES == PHASES

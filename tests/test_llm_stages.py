@@ -262,3 +262,17 @@ def test_structural_faults_are_corrected(tmp_path):
     plan = task_plan(m, "\n".join([obj_src, act_src, init]), table, objs)
     assert plan.splitlines()[0] == "if __name__ == '__main__':" and "object9" not in plan
     assert m.usage.to_dict()["corrections"] == 4
+
+
+def test_images_of_a_probe_record():
+    from types import SimpleNamespace
+
+    from probeplan.llm import images_of
+
+    top, side = np.zeros((2, 2, 3), np.uint8), np.ones((2, 2, 3), np.uint8)
+    record = SimpleNamespace(images={ph: {"top": top, "side": side} for ph in ("before", "during", "after")})
+    got = images_of(record)
+    assert list(got) == ["before", "during", "after"] and all(v[0] is side for v in got.values())
+    assert [len(v) for v in images_of(record, ("top", "side")).values()] == [2, 2, 2]
+    with pytest.raises(ProbeplanError, match="no front view"):
+        images_of(record, ("front",))

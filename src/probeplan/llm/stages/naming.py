@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from typing import Mapping, Sequence
 
-from ...lab.base import VIEWS
 from ...model import ProbeplanError
 from ..chat import ChatModel, ImageLike
 from ..context import dimension_definitions, shape_definitions
@@ -18,6 +17,8 @@ from ..parsing import parse_object_list
 from ..templates import render
 
 STAGE = "name_objects"
+#: The lab's camera views, in the order they are shown (kept here so naming does not load the lab package).
+VIEWS = ("top", "side")
 OVERLAYS = frozenset({"boxes", "graph"})
 
 

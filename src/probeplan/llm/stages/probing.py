@@ -13,9 +13,8 @@ property, plastic); any other answer is sent back for correction.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
-from ...lab.base import PHASES, ProbeRecord
 from ...model import ELASTIC_PROPERTY, ObjectName, ProbeAction, ProbeplanError, Property
 from ..chat import ChatModel, ImageLike
 from ..context import irreversibility_note, possible_properties, property_definitions, quoted_list
@@ -24,7 +23,12 @@ from ..labeler import object_label
 from ..parsing import parse_property, section
 from ..templates import render
 
+if TYPE_CHECKING:  # pragma: no cover
+    from ...lab.base import ProbeRecord
+
 STAGE = "probe"
+#: The three captures of a probe, as the lab names them (kept here so probing does not load the lab package).
+PHASES = ("before", "during", "after")
 VARIANTS = ("image", "image+name", "robot", "robot+tree")
 
 _ING = {ProbeAction.BEND: "bending", ProbeAction.FOLD: "folding", ProbeAction.PUSH: "pushing"}
@@ -53,7 +57,7 @@ class ProbeResult:
     label: str = ""          # image+name: the label shown to the model
 
 
-def images_of(record: ProbeRecord, views: Sequence[str] = ("side",)) -> dict[str, list]:
+def images_of(record: "ProbeRecord", views: Sequence[str] = ("side",)) -> dict[str, list]:
     """A probe's images by phase, from the given camera views (the paper used one side camera)."""
     missing = [v for v in views if any(v not in record.images.get(ph, {}) for ph in PHASES)]
     if missing:
