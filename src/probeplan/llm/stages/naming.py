@@ -48,7 +48,8 @@ def name_objects(
     expected_count: int | None = None,
     corrections: int = DEFAULT_CORRECTIONS,
 ) -> list[str]:
-    """Names of the objects in the scene, validated, repeats suffixed ``_2``, ``_3`` ….
+    """Names of the objects in the scene, validated, repeats suffixed ``_2``, ``_3`` …, in the order of
+    the top view's detection indices (the prompt asks for that order, so name *i* is detection *i*).
 
     ``annotated`` and ``views`` map view names (``top``, ``side``) to images;
     ``overlays`` says what is drawn on the annotated ones (``boxes``, ``graph``,
