@@ -32,6 +32,7 @@ class SweepOptions:
     objects: tuple[str, ...] = ()          # probing: paper object indices; empty: 1–14
     objects_dir: str = ""                  # probing: a directory of the user's object specs
     llm: str = OFFLINE                     # the --llm spec for the methods that ask a language model
+    cache_dir: str = ""                    # where trials may share deterministic intermediate results
 
     def __post_init__(self) -> None:
         if self.trials < 1:

@@ -56,11 +56,12 @@ class DetectionBenchmark(Benchmark):
     def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
         from . import stages
 
-        cap = stages.capture_instance(int(trial.case), trial.scene_seed)
         if trial.method == "offline":
+            cap = stages.offline_scene(int(trial.case), trial.scene_seed, opts.cache_dir)
             score = stages.score_found(cap)
-            found = cap.perception.names
+            found = [o.name for o in cap.found]
         else:
+            cap = stages.capture_instance(int(trial.case), trial.scene_seed)
             found = stages.llm_names(trial, cap, trial.method, expected_count=None)
             score = stages.score_found(cap, names=found)
         n = len(cap.truth_names)

@@ -116,6 +116,8 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
     out_dir = Path(out_dir)
     if opts.uses_llm:
         opts = SweepOptions(**{**vars(opts), "llm": check_sweep_llm(opts.llm)})
+    if not opts.cache_dir:
+        opts = SweepOptions(**{**vars(opts), "cache_dir": str(out_dir / "cache")})
     runs: list[BenchmarkRun] = []
     for name in names:
         bench = get_benchmark(name)

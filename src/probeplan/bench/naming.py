@@ -58,10 +58,11 @@ class NamingBenchmark(Benchmark):
     def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
         from . import stages
 
-        cap = stages.capture_instance(int(trial.case), trial.scene_seed)
         if trial.method == "offline":
+            cap = stages.offline_scene(int(trial.case), trial.scene_seed, opts.cache_dir)
             score = stages.score_found(cap)
         else:
+            cap = stages.capture_instance(int(trial.case), trial.scene_seed)
             names = stages.llm_names(trial, cap, "bb+graph", expected_count=len(cap.perception.objects))
             score = stages.score_found(cap, names=names)
         objects = []

@@ -111,12 +111,12 @@ class ProbingBenchmark(Benchmark):
 
         spec, name, truth = self._object(trial, opts)
         probe = stages.probe_object(spec, trial.scene_seed, name=name)
-        decided = stages.decide_property(trial, probe)
+        decided, evidence = stages.decide_property(trial, probe)
         return {
             "object": trial.case, "spec": Path(spec).stem, "name": probe.name, "action": probe.action,
             "truth": truth.value if truth else None, "decided": decided.value,
             "correct": None if truth is None else decided == truth, "scene_seed": trial.scene_seed,
-            "probe_wall_s": round(probe.wall_s, 3),
+            "probe_wall_s": round(probe.wall_s, 3), "evidence": evidence,
         }
 
     def csv_fields(self, records: list[dict]) -> list[str]:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 from ..dataset import lookalikes, paper_objects
@@ -94,6 +95,7 @@ def plan_with_replanning(task: Task, trial: Trial, *, max_replans: int) -> list[
     for rd in loop.rounds:
         d = rd.to_dict()
         rounds.append({"round": d["round"], "case": d["case"], "plan_length": len(d["plan"]), "plan": d["plan"],
+                       "constraints_ok": d.get("constraints_ok"), "goal_reached": d.get("goal_reached"),
                        "semantic_errors": d.get("semantic_errors", []), "planner_time_s": d["planner_time_s"]})
     return rounds
 
@@ -121,6 +123,7 @@ class SceneCapture:
     truth_specs: list[str]         # per true object, in scene order
     truth_names: list[str]
     truth_positions: list[tuple[float, float]]
+    found: list[Any] | None = None  # offline perception's objects (name and position) when images are not kept
 
 
 def capture_instance(number: int, seed: int) -> SceneCapture:
@@ -140,6 +143,33 @@ def capture_instance(number: int, seed: int) -> SceneCapture:
                         [tuple(l.position) for l in layout])
 
 
+def offline_scene(number: int, seed: int, cache_dir: str = "") -> SceneCapture:
+    """What offline perception found in a scene, without images: the same scene seed gives the same answer,
+    so the naming and detection benchmarks share one computation through ``cache_dir``."""
+    import json
+    import os
+
+    path = Path(cache_dir) / "scenes" / f"instance{number}_seed{seed}.json" if cache_dir else None
+    if path is not None and path.exists():
+        try:
+            d = json.loads(path.read_text())
+            found = [_Named(o["name"], tuple(o["position"])) for o in d["found"]]
+            return SceneCapture(None, None, None, d["truth_specs"], d["truth_names"],
+                                [tuple(p) for p in d["truth_positions"]], found)
+        except (OSError, ValueError, KeyError):
+            pass                                   # a damaged cache entry is recomputed
+    cap = capture_instance(number, seed)
+    cap.found = [_Named(o.name, tuple(float(v) for v in o.position)) for o in cap.perception.objects]
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({"truth_specs": cap.truth_specs, "truth_names": cap.truth_names,
+                                   "truth_positions": cap.truth_positions,
+                                   "found": [{"name": o.name, "position": o.position} for o in cap.found]}))
+        tmp.replace(path)
+    return cap
+
+
 @dataclass(frozen=True)
 class _Named:
     """A found object known only by its name (a language model's answer has no positions)."""
@@ -154,8 +184,9 @@ def score_found(capture: SceneCapture, found: list[Any] | None = None, names: li
 
     if names is not None:
         return score_scene([_Named(n) for n in names], capture.truth_names, keys=capture.truth_specs)
-    return score_scene(found if found is not None else capture.perception.objects, capture.truth_names,
-                       truth_positions=capture.truth_positions, keys=capture.truth_specs)
+    if found is None:
+        found = capture.found if capture.found is not None else capture.perception.objects
+    return score_scene(found, capture.truth_names, truth_positions=capture.truth_positions, keys=capture.truth_specs)
 
 
 #: Our variant names → what name_objects is told is drawn on the annotated views.
@@ -177,15 +208,20 @@ def llm_names(trial: Trial, capture: SceneCapture, variant: str, *, expected_cou
 
 # ------------------------------------------------------------------------------------------------ probing
 
-#: Where the offline prober lives (the decision tree on measured deformation and recovery).
-MEASURED_MODULE = "probeplan.reasoner.probing"
+def _probers():
+    from ..reasoner.probing import probers
+
+    return probers
 
 
 def probing_missing(methods: list[str]) -> str | None:
-    mods = ["probeplan.lab", "probeplan.reasoner.perception", "probeplan.lab.probing"]
-    if "measured" in methods:
-        mods.append(MEASURED_MODULE)
-    return _missing(*mods)
+    missing = _missing("probeplan.lab", "probeplan.reasoner.perception", "probeplan.lab.probing",
+                       "probeplan.reasoner.probing")
+    if missing:
+        return missing
+    if "measured" in methods and "measured" not in _probers().names():
+        return "needs the offline prober 'measured', which is not registered with probeplan.reasoner.probing"
+    return None
 
 
 @dataclass
@@ -219,18 +255,22 @@ def probe_object(spec: str, seed: int, *, name: str | None = None) -> ProbeOutco
     return ProbeOutcome(name, action.value, target, record, time.perf_counter() - t0)
 
 
-def decide_property(trial: Trial, probe: ProbeOutcome):
-    """The property the trial's method decides from the probe."""
+def decide_property(trial: Trial, probe: ProbeOutcome) -> tuple[Any, dict]:
+    """The property the trial's method decides from the probe, and the evidence it gives for it."""
     from ..model import ProbeAction
 
+    probers = _probers()
     if trial.method == "measured":
-        mod = importlib.import_module(MEASURED_MODULE)
-        return mod.decide(probe.record, probe.name)
-    from ..llm.stages import images_of, probe_property
-
+        d = probers.create("measured").decide(probe.record, probe.name)
+        return d.property, d.evidence
     model = chat_model(trial)
     try:
-        return probe_property(model, trial.method, images_of(probe.record), probe.name,
-                              ProbeAction(probe.action)).property
+        if trial.method in probers.names():       # the language-model variants as registered probers
+            d = probers.create(trial.method, model=model).decide(probe.record, probe.name)
+            return d.property, d.evidence
+        from ..llm.stages import images_of, probe_property
+
+        r = probe_property(model, trial.method, images_of(probe.record), probe.name, ProbeAction(probe.action))
+        return r.property, {"reasoning": r.reasoning}
     finally:
         model.close()
