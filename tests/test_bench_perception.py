@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from probeplan.bench import stages
 from probeplan.bench.benchmark import SweepOptions
 from probeplan.bench.detection import detection_rates
 from probeplan.bench.harness import run_sweep
@@ -75,11 +76,16 @@ def test_llm_detection_and_naming_through_replay_cassettes(tmp_path):
               ["red_3D_cuboid", "white_3D_cuboid", "green_3D_cylinder", "gray_1D_line"])
     _cassette(cassettes, Trial("detection", "bb+graph", "1", 1, 0, llm=llm),
               ["red_3D_cuboid", "white_3D_cuboid", "green_3D_cylinder"])
-    # naming: the green cylinder called a cuboid once
-    _cassette(cassettes, Trial("naming", "llm", "1", 0, 0, llm=llm),
-              ["red_3D_cuboid", "white_3D_cuboid", "green_3D_cuboid"])
-    _cassette(cassettes, Trial("naming", "llm", "1", 1, 0, llm=llm),
-              ["green_3D_cylinder", "red_3D_cuboid", "white_3D_cuboid"])
+    # naming, in the order of the detections: the green cylinder called a cuboid in trial 0
+    for i in range(2):
+        t = Trial("naming", "llm", "1", i, 0, llm=llm)
+        cap = stages.capture_instance(1, t.scene_seed)
+        score = stages.score_found(cap)
+        truth_at = {o.predicted: o.truth for o in score.objects}        # detection name → true name
+        names = [truth_at[o.name] for o in cap.perception.objects]
+        if i == 0:
+            names = [n.replace("green_3D_cylinder", "green_3D_cuboid") for n in names]
+        _cassette(cassettes, t, names)
     opts = SweepOptions(trials=2, instances=(1,), methods=("none", "bb+graph", "llm"), llm=llm)
     res = run_sweep(["detection", "naming"], opts, tmp_path / "out", workers=2, progress=False)
     det, nam = res.runs

@@ -64,7 +64,7 @@ class NamingBenchmark(Benchmark):
         else:
             cap = stages.capture_instance(int(trial.case), trial.scene_seed)
             names = stages.llm_names(trial, cap, "bb+graph", expected_count=len(cap.perception.objects))
-            score = stages.score_found(cap, names=names)
+            score = stages.score_llm_names(cap, names)
         objects = []
         for o in score.objects:
             dim_ok, shape_ok, color_ok = name_parts_ok(o.truth, o.predicted)

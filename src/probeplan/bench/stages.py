@@ -189,6 +189,15 @@ def score_found(capture: SceneCapture, found: list[Any] | None = None, names: li
     return score_scene(found, capture.truth_names, truth_positions=capture.truth_positions, keys=capture.truth_specs)
 
 
+def score_llm_names(capture: SceneCapture, names: list[str]):
+    """Score a model's names given in the order of the detections (name i is detection i), by position;
+    a list of another length falls back to the best agreement of names."""
+    objs = capture.perception.objects
+    if len(names) != len(objs):
+        return score_found(capture, names=names)
+    return score_found(capture, found=[_Named(n, tuple(o.position)) for n, o in zip(names, objs)])
+
+
 #: Our variant names → what name_objects is told is drawn on the annotated views.
 OVERLAYS = {"none": frozenset(), "bb": frozenset({"boxes"}), "graph": frozenset({"graph"}),
             "bb+graph": frozenset({"boxes", "graph"})}
