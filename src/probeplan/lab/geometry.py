@@ -38,6 +38,7 @@ class GeomPart:
     fromto: tuple[float, ...] | None = None
     vertices: np.ndarray | None = None        # mesh vertices relative to the body (MuJoCo takes their hull)
     volume: float = 0.0
+    role: str = "both"                        # "both", "visual" (seen, not touched) or "collision" (touched, not seen)
 
 
 @dataclass
@@ -242,17 +243,22 @@ def _sheet(spec: ObjectSpec, n: int) -> ObjectModel:
     for i in range(n):
         a, b = x0 + i * seg, x0 + (i + 1) * seg
         xc = (a + b) / 2
+        extra = None
         if g.shape == "sheet":
             geom = GeomPart("box", (seg / 2, g.width / 2, t / 2), volume=seg * g.width * t)
         else:
             pts = _strip_points(outline, a, b, t)
-            geom = GeomPart("mesh", vertices=pts - [xc, 0, 0], volume=polygon_area(hull2d(pts[:, :2])) * t)
+            geom = GeomPart("mesh", vertices=pts - [xc, 0, 0], volume=polygon_area(hull2d(pts[:, :2])) * t, role="visual")
+            # Thin mesh strips collide slowly; a box of the strip's narrower width stands in for them in contacts.
+            w = min(_width_at(outline, a + 1e-9), _width_at(outline, b - 1e-9))
+            extra = GeomPart("box", (seg / 2, max(w, 2 * t) / 2, t / 2), role="collision")
         joint = None
         if i > 0:
             k = mat.young_modulus * _width_at(outline, a) * t ** 3 / 12 / seg
             ks.append(k)
             joint = _spring(mat, k, theta_y, "hinge", (0, 1, 0), (a - xc, 0, 0))
-        bodies.append(BodyPart((xc, 0, t / 2), [geom], mat.mass * geom.volume / (total_area * t), joint))
+        bodies.append(BodyPart((xc, 0, t / 2), [geom] + ([extra] if extra else []),
+                               mat.mass * geom.volume / (total_area * t), joint))
     return ObjectModel(bodies, self_collide=True, axis="x", extents=g.extents(),
                        notes={"stiffness": max(ks), "yield": theta_y, "piece": seg})
 
@@ -265,13 +271,16 @@ def _solid(spec: ObjectSpec, n: int) -> ObjectModel:
     vols, geoms, ks = [], [], []
     for j in range(n):
         z0, z1 = j * h, (j + 1) * h
+        # Each layer is a hair narrower than the one below, so layers pressed into each other do not z-fight.
+        sh = 1.0 - 0.002 * j
         if g.shape == "box":
             sx, sy, _ = g.size
-            geom = GeomPart("box", (sx / 2, sy / 2, h / 2), volume=sx * sy * h)
+            geom = GeomPart("box", (sh * sx / 2, sh * sy / 2, h / 2), volume=sx * sy * h)
         elif g.shape == "cylinder":
-            geom = GeomPart("cylinder", (g.radius, h / 2), volume=math.pi * g.radius ** 2 * h)
+            geom = GeomPart("cylinder", (sh * g.radius, h / 2), volume=math.pi * g.radius ** 2 * h)
         else:
-            geom = GeomPart("mesh", vertices=slab(pts, 2, z0, z1) - [0, 0, (z0 + z1) / 2], volume=_slab_volume(pts, z0, z1))
+            verts = (slab(pts, 2, z0, z1) - [0, 0, (z0 + z1) / 2]) * [sh, sh, 1.0]
+            geom = GeomPart("mesh", vertices=verts, volume=_slab_volume(pts, z0, z1))
         geoms.append(geom)
         vols.append(geom.volume)
     total = sum(vols)

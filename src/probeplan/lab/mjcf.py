@@ -16,10 +16,15 @@ from .spec import ObjectSpec
 from .world import CameraPose, LightPose
 
 #: Render groups: the background image is rendered with the object group switched off.
-GROUP_ENV, GROUP_ROBOT, GROUP_OBJECT = 0, 2, 3
+GROUP_ENV, GROUP_ROBOT, GROUP_OBJECT, GROUP_HIDDEN = 0, 2, 3, 5
 #: Collision bits: objects collide with the table, each other and the pushing pad; grasping fingers with nothing.
 OBJ_CONTYPE, OBJ_CONAFFINITY = 1, 3
 PAD_CONTYPE = 2
+#: Contact time constant: stiff enough that light pieces carrying large loads (a foam layer under the pad) do not
+#: sink into the table; the discrete integrator keeps such stiff contacts stable.
+CONTACT_SOLREF = "0.004 1"
+#: A grasp is a weld; the objects' pieces are light, so it needs a short time constant to carry arm-sized loads.
+GRASP_SOLREF = "0.002 1"
 
 
 def f(*vals) -> str:
@@ -41,13 +46,14 @@ class Xml:
     actuators: list[str] = field(default_factory=list)
 
 
-def _header(name: str, width: int, height: int, timestep: float, ambient: float) -> str:
+def _header(name: str, width: int, height: int, timestep: float, ambient: float, shadow: int = 1024,
+            samples: int = 0) -> str:
     return f"""<mujoco model="{name}">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{timestep}" integrator="discrete" solver="Newton" iterations="60" cone="elliptic"/>
   <visual>
     <global offwidth="{width}" offheight="{height}"/>
-    <quality shadowsize="2048" offsamples="4"/>
+    <quality shadowsize="{shadow}" offsamples="{samples}"/>
     <headlight ambient="{f(ambient, ambient, ambient)}" diffuse="0.15 0.15 0.15" specular="0 0 0"/>
     <map znear="0.01" zfar="20"/>
   </visual>
@@ -62,7 +68,8 @@ def _environment(x: Xml, table: dict, cams: dict[str, CameraPose], lights: list[
     x.assets.append(f'<material name="table_mat" rgba="{f(table_rgba)}" specular="0.05" shininess="0.1"/>')
     x.bodies.append('<geom name="floor" type="plane" size="4 4 0.1" material="floor_mat" contype="0" conaffinity="0"/>')
     x.bodies.append(f'<geom name="table" type="box" pos="0 0 {h - th / 2:.6g}" size="{f(sx / 2, sy / 2, th / 2)}" '
-                    f'material="table_mat" friction="{friction} 0.005 0.0001" contype="1" conaffinity="1" group="{GROUP_ENV}"/>')
+                    f'material="table_mat" friction="{friction} 0.005 0.0001" contype="1" conaffinity="1" group="{GROUP_ENV}" '
+                    f'solref="{CONTACT_SOLREF}"/>')
     for lx, ly in ((sx / 2 - 0.04, sy / 2 - 0.04), (-sx / 2 + 0.04, sy / 2 - 0.04),
                    (sx / 2 - 0.04, -sy / 2 + 0.04), (-sx / 2 + 0.04, -sy / 2 + 0.04)):
         x.bodies.append(f'<geom type="box" pos="{f(lx, ly, (h - th) / 2)}" size="{f(0.025, 0.025, (h - th) / 2)}" '
@@ -87,10 +94,11 @@ def _bin(x: Xml, cfg: dict, table_h: float) -> None:
     x.bodies.append(f'<body name="bin" pos="{f(cx, cy, table_h)}">{geoms}</body>')
 
 
-def _geom_xml(g: GeomPart, name: str, mesh_name: str, mat: str, mass: float, friction: float, collide: bool) -> str:
-    col = f'contype="{OBJ_CONTYPE}" conaffinity="{OBJ_CONAFFINITY}"' if collide else 'contype="0" conaffinity="0"'
+def _geom_xml(g: GeomPart, name: str, mesh_name: str, mat: str, mass: float, friction: float) -> str:
+    col = f'contype="{OBJ_CONTYPE}" conaffinity="{OBJ_CONAFFINITY}"' if g.role != "visual" else 'contype="0" conaffinity="0"'
+    group = GROUP_HIDDEN if g.role == "collision" else GROUP_OBJECT
     common = (f'name="{name}" material="{mat}" mass="{mass:.6g}" friction="{friction:.6g} 0.005 0.0001" '
-              f'{col} group="{GROUP_OBJECT}" condim="4"')
+              f'{col} group="{group}" condim="4" solref="{CONTACT_SOLREF}"')
     if g.type == "mesh":
         return f'<geom type="mesh" mesh="{mesh_name}" pos="{f(g.pos)}" {common}/>'
     if g.fromto is not None:
@@ -113,12 +121,13 @@ def add_object(x: Xml, spec: ObjectSpec, model: ObjectModel, prefix: str, pos, y
     parent_pos = np.zeros(3)
     for i, body in enumerate(model.bodies):
         geoms = []
-        gmass = body.mass / len(body.geoms)
+        massive = [g for g in body.geoms if g.role != "collision"]
         for k, g in enumerate(body.geoms):
             mesh = f"{prefix}_m{i}_{k}"
             if g.type == "mesh":
                 x.assets.append(f'<mesh name="{mesh}" vertex="{f(g.vertices)}"/>')
-            geoms.append(_geom_xml(g, f"{prefix}_g{i}_{k}", mesh, mat, gmass, spec.material.friction, True))
+            gmass = body.mass / len(massive) if g.role != "collision" else 0.0
+            geoms.append(_geom_xml(g, f"{prefix}_g{i}_{k}", mesh, mat, gmass, spec.material.friction))
         bpos = np.array(body.pos, float)
         if i == 0:
             attrs = f'pos="{f(np.asarray(pos) + _rotz(yaw) @ bpos)}" quat="{f(yaw_quat(yaw))}"'
@@ -189,43 +198,54 @@ def scene_xml(cfg: dict, placed: list[Placed], cams: dict[str, CameraPose], ligh
 EE_JOINTS = ("x", "y", "z", "yaw", "pitch")
 
 
-def _end_effector(x: Xml, name: str, home, cfg: dict, pad_collides: bool) -> None:
+def _end_effector(x: Xml, name: str, home, cfg: dict, pad_collides: bool, role: str, side_grasp: bool = False) -> None:
     ee = cfg["end_effector"]
     rgba, wrist = f(ee["rgba"]), f(ee["wrist_rgba"])
     r = ee["pad_radius"]
     pad_col = f'contype="{PAD_CONTYPE}" conaffinity="0"' if pad_collides else 'contype="0" conaffinity="0"'
     axes = {"x": ("slide", "1 0 0"), "y": ("slide", "0 1 0"), "z": ("slide", "0 0 1"),
             "yaw": ("hinge", "0 0 1"), "pitch": ("hinge", "0 -1 0")}
-    joints = "".join(f'<joint name="{name}_{j}" type="{axes[j][0]}" axis="{axes[j][1]}" damping="2" armature="0.01"/>'
-                     for j in EE_JOINTS)
+    # light joint damping: the servos' own damping does the work, and the wrists must turn fast
+    joints = "".join(f'<joint name="{name}_{j}" type="{axes[j][0]}" axis="{axes[j][1]}" '
+                     f'damping="{2 if axes[j][0] == "slide" else 0.05}" armature="0.01"/>' for j in EE_JOINTS)
     nocol = f'contype="0" conaffinity="0" group="{GROUP_ROBOT}"'
-    geoms = (
-        f'<geom name="{name}_pad" type="cylinder" pos="0 0 0.004" size="{f(r, 0.004)}" rgba="{rgba}" {pad_col} group="{GROUP_ROBOT}" mass="0.05"/>'
-        f'<geom type="box" pos="0 0.011 0.02" size="0.006 0.003 0.016" rgba="{rgba}" {nocol} mass="0.02"/>'
-        f'<geom type="box" pos="0 -0.011 0.02" size="0.006 0.003 0.016" rgba="{rgba}" {nocol} mass="0.02"/>'
-        f'<geom type="box" pos="0 0 0.042" size="0.014 0.02 0.008" rgba="{rgba}" {nocol} mass="0.1"/>'
-        f'<geom type="cylinder" pos="0 0 0.12" size="0.012 0.07" rgba="{wrist}" {nocol} mass="0.2"/>'
-    )
+    pad_geom = (f'<geom name="{name}_pad" type="cylinder" pos="0 0 0.004" size="{f(r, 0.004)}" rgba="{rgba}" {pad_col} '
+                f'group="{GROUP_ROBOT}" mass="0.05"/>')
+    if side_grasp:
+        # fingers pinch the edge from the side, the wrist points away from the object along +x
+        geoms = pad_geom.replace('pos="0 0 0.004"', 'pos="0.03 0 0.02"') + (
+            f'<geom type="box" pos="0.016 0 0.005" size="0.016 0.012 0.002" rgba="{rgba}" {nocol} mass="0.02"/>'
+            f'<geom type="box" pos="0.016 0 -0.005" size="0.016 0.012 0.002" rgba="{rgba}" {nocol} mass="0.02"/>'
+            f'<geom type="box" pos="0.038 0 0" size="0.008 0.02 0.014" rgba="{rgba}" {nocol} mass="0.1"/>'
+            f'<geom type="cylinder" fromto="0.046 0 0 0.19 0 0" size="0.012" rgba="{wrist}" {nocol} mass="0.2"/>')
+    else:
+        geoms = pad_geom + (
+            f'<geom type="box" pos="0 0.011 0.02" size="0.006 0.003 0.016" rgba="{rgba}" {nocol} mass="0.02"/>'
+            f'<geom type="box" pos="0 -0.011 0.02" size="0.006 0.003 0.016" rgba="{rgba}" {nocol} mass="0.02"/>'
+            f'<geom type="box" pos="0 0 0.042" size="0.014 0.02 0.008" rgba="{rgba}" {nocol} mass="0.1"/>'
+            f'<geom type="cylinder" pos="0 0 0.12" size="0.012 0.07" rgba="{wrist}" {nocol} mass="0.2"/>')
     x.bodies.append(f'<body name="{name}" pos="{f(home)}" gravcomp="1">{joints}{geoms}</body>')
     for j in EE_JOINTS:
         rot = j in ("yaw", "pitch")
         kp = ee["kp_rot"] if rot else ee["kp"]
-        lim = ee["max_torque"] if rot else ee["max_force"]
+        lim = ee[role]["max_torque"] if rot else ee[role]["max_force"]
         x.actuators.append(f'<position name="{name}_{j}_act" joint="{name}_{j}" kp="{kp:.6g}" dampratio="{ee["damping_ratio"]}" '
                            f'forcerange="{f(-lim, lim)}"/>')
 
 
 def station_xml(cfg: dict, spec: ObjectSpec, model: ObjectModel, cams: dict[str, CameraPose], lights: list[LightPose],
-                homes: dict[str, np.ndarray], grasp_bodies: dict[str, int], pad: bool) -> tuple[str, list[str]]:
+                homes: dict[str, np.ndarray], grasp_bodies: dict[str, int], pad: bool,
+                roles: dict[str, str], side_grasp: tuple[str, ...] = (), place=((0.0, 0.0), 0.0)) -> tuple[str, list[str]]:
     """The station with one object (free on the table, long side along x) and two end effectors."""
     x = Xml()
     st = cfg["station"]
     t = dict(st["table"])
     _environment(x, t, cams, lights, cfg["table"]["rgba"], cfg["table"]["friction"])
-    names = add_object(x, spec, model, "obj", (0.0, 0.0, t["height"]), 0.0, free=True)
+    (dx, dy), yaw = place
+    names = add_object(x, spec, model, "obj", (dx, dy, t["height"]), yaw, free=True)
     for ee, home in homes.items():
-        _end_effector(x, ee, home, cfg, pad_collides=pad and ee == "ee_a")
+        _end_effector(x, ee, home, cfg, pad_collides=pad and ee == "ee_a", role=roles[ee], side_grasp=ee in side_grasp)
     for ee, body in grasp_bodies.items():
-        x.equality.append(f'<weld name="grasp_{ee}" body1="{ee}" body2="{names[body]}" active="false" solref="0.01 1"/>')
+        x.equality.append(f'<weld name="grasp_{ee}" body1="{ee}" body2="{names[body]}" active="false" solref="{GRASP_SOLREF}" solimp="0.99 0.9999 0.001"/>')
     img = cfg["image"]
     return _assemble("station", x, img["width"], img["height"], cfg["simulation"]["timestep"], cfg["ambient"]), names

@@ -48,7 +48,8 @@ class ModelRenderer:
         _gl(self.width, self.height)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._ctx)
         opt = mujoco.MjvOption()
-        opt.geomgroup[:] = 1  # MuJoCo shows only groups 0-2 by default; the lab uses 3 for objects
+        opt.geomgroup[:4] = 1  # MuJoCo shows only groups 0-2 by default; the lab uses 3 for objects, 5 for unseen ones
+        opt.geomgroup[4:] = 0
         for g in hidden_groups:
             opt.geomgroup[g] = 0
         self._cam.fixedcamid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, camera)

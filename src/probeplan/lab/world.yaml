@@ -41,6 +41,8 @@ jitter:                         # drawn from the seed
   camera_fovy: 1.0              # ± degrees
   light_pos: 0.25
   light_diffuse: 0.10           # ± fraction
+  station_offset: 0.01          # ± metres: the robot puts an object down at the station only roughly centred
+  station_yaw: 4.0              # ± degrees, and only roughly squared
 
 # The probing station: a clear table with its own top and side cameras. The robot
 # carries the object there, squares its long side with the station's x axis,
@@ -48,9 +50,9 @@ jitter:                         # drawn from the seed
 station:
   table: {size: [0.7, 0.5], height: 0.75, thickness: 0.04}
   cameras:
-    top:  {pos: [0.0, 0.0, 1.50], lookat: [0.0, 0.0, 0.75], up: [0.0, 1.0, 0.0], fovy: 45}
+    top:  {pos: [0.0, 0.0, 1.40], lookat: [0.0, 0.0, 0.75], up: [0.0, 1.0, 0.0], fovy: 45}
     # Near-horizontal view from the front, as in the paper's probing images.
-    side: {pos: [0.0, -0.78, 0.95], lookat: [0.0, 0.0, 0.79], up: [0.0, 0.0, 1.0], fovy: 42}
+    side: {pos: [0.0, -0.46, 0.87], lookat: [0.0, 0.0, 0.80], up: [0.0, 0.0, 1.0], fovy: 45}
   lights:
     - {pos: [0.3, -0.6, 1.9], lookat: [0.0, 0.0, 0.75], diffuse: 0.55, castshadow: true}
     - {pos: [-0.5, 0.3, 1.8], lookat: [0.0, 0.0, 0.75], diffuse: 0.30, castshadow: false}
@@ -58,14 +60,17 @@ station:
 end_effector:
   rgba: [0.05, 0.75, 0.85, 1.0]          # cyan, a colour no object has
   wrist_rgba: [0.10, 0.45, 0.55, 1.0]
-  max_force: 30.0                         # N per axis, the arm's force limit
-  max_torque: 1.5                         # N m per wrist axis
+  # Force limits per axis (N) and per wrist axis (N m). The arm that holds an object braces harder than
+  # the one that moves, so a stiff object stops the moving arm instead of swinging the holding one.
+  moving: {max_force: 25.0, max_torque: 1.0}
+  holding: {max_force: 80.0, max_torque: 12.0}
   kp: 3000.0                              # N/m position gain
   kp_rot: 60.0                            # N m/rad
   damping_ratio: 1.0
   pad_radius: 0.018                       # pushing pad
-  home_offset: [0.0, 0.0, 0.16]           # parked this far above the grasp point
-  park_spread: 0.10                       # parked end effectors stand this far apart beyond the grasp points
+  home_offset: [0.0, 0.0, 0.09]           # parked this far above the grasp point
+  park_spread: 0.07                       # parked end effectors stand this far beyond the grasp points
+  push_park: [0.0, 0.13, 0.08]            # the pushing pad parks behind and above the object, out of the top view
 
 actions:
   grasp_inset: 0.08                       # grasp this fraction of the length in from each end
@@ -77,7 +82,7 @@ actions:
   release: 0.5
   final_settle: 0.7
   bend:   {angle: 170.0, recover_fraction: 0.5}   # total turning of the rod, and how much of it recover undoes before letting go
-  fold:   {angle: 172.0, recover_to: 98.0, clearance: 0.004}  # recover unfolds back to this angle, past upright, then lets go
+  fold:   {angle: 172.0, recover_to: 70.0, clearance: 0.004}  # recover unfolds back past upright (90), then lets go
   push:   {depth_fraction: 0.45, clearance: 0.01}
 
 simulation:

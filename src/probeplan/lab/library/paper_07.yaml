@@ -10,7 +10,7 @@ appearance:
   specular: 0.02
   shininess: 0.02
 material:
-  young_modulus: 5.0e4   # Pa, effective bending modulus of woven cotton
+  young_modulus: 2.0e5   # Pa, effective bending modulus of woven cotton
   damping: 0.05
   yield_strain: 0
   mass: 0.012

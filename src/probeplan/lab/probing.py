@@ -1,0 +1,390 @@
+"""Probing at the station: the robot's end effectors bend, fold or push an object, then recover.
+
+The robot only knows what perception told it (the :class:`ProbeTarget`: footprint,
+height, dimension) and what it senses (its end-effector positions and the forces
+its arms exert). The motions are force-limited position control, so a stiff
+object stops the arm (high force, little travel) while a soft one lets it
+through; what the object does afterwards follows from its springs and yield.
+
+Motions (object squared with the station's x axis, centred on the origin):
+
+- bend: both ends grasped; one end swept along a circular arc toward the other
+  while its wrist turns, as if wrapping the rod around a circle;
+- fold: both edges grasped; one edge carried over the object onto the other,
+  turning about the middle;
+- push: a pad pressed down on the centre of the top, to a depth set as a
+  fraction of the measured height.
+
+Recover reverses the deforming motion (part of the way for bend and fold, where
+holding on all the way back would straighten any object), lets go, and lifts
+the end effectors back to where they were parked.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..model import ProbeAction, ProbeplanError
+from .base import PHASES, ProbeRecord, ProbeTarget, SensingSeries
+from .geometry import deformable_model
+from .mjcf import EE_JOINTS, GROUP_OBJECT, station_xml
+from .spec import ObjectSpec
+from .world import camera_poses, light_poses, rng_for
+
+EES = ("ee_a", "ee_b")
+
+
+@dataclass
+class Pose:
+    """Commanded end-effector pose: position (world) and wrist yaw and pitch (rad)."""
+
+    pos: np.ndarray
+    yaw: float = 0.0
+    pitch: float = 0.0
+
+
+def _smooth(s: float) -> float:
+    s = min(max(s, 0.0), 1.0)
+    return s * s * (3 - 2 * s)
+
+
+def _lerp(a: Pose, b: Pose, s: float) -> Pose:
+    s = _smooth(s)
+    return Pose(a.pos + (b.pos - a.pos) * s, a.yaw + (b.yaw - a.yaw) * s, a.pitch + (b.pitch - a.pitch) * s)
+
+
+@dataclass
+class Segment:
+    """One phase of the motion: a duration, a pose function per end effector, and what happens at its start."""
+
+    phase: str
+    duration: float
+    poses: Callable[[float], dict[str, Pose]]     # progress in [0, 1] → commanded poses
+    on_start: Callable[[], None] | None = None
+
+
+@dataclass
+class Plan:
+    segments: list[Segment]
+    acting: str                                   # the end effector whose sensing is reported
+    deform_travel: float                          # length of the commanded deforming motion, m
+    grasp_points: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+class Station:
+    """One probe: the compiled station model, its data, and the motion plan being played."""
+
+    def __init__(self, spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str):
+        import mujoco
+
+        from .render import ModelRenderer
+        from .simulator import compile_model
+
+        self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
+        sim = cfg["simulation"]
+        self.objm = deformable_model(spec, sim["rod_segments"], sim["sheet_strips"], sim["solid_layers"])
+        st = cfg["station"]
+        self.table_h = float(st["table"]["height"])
+        cams = camera_poses(st["cameras"], cfg["jitter"], rng_for(seed, "station_cameras"))
+        lights = light_poses(st["lights"], cfg["jitter"], rng_for(seed, "station_lights"))
+        img = cfg["image"]
+        self.cameras = {n: c.model(img["width"], img["height"]) for n, c in cams.items()}
+        place = rng_for(seed, "station_place")
+        j = cfg["jitter"]
+        self.place_offset = place.uniform(-1, 1, 2) * j["station_offset"]
+        self.place_yaw = math.radians(place.uniform(-1, 1) * j["station_yaw"])
+        self._plan_geometry()
+        xml, self.body_names = station_xml(cfg, spec, self.objm, cams, lights, self.homes, self.grasp_bodies,
+                                           pad=action is ProbeAction.PUSH, roles=self.roles,
+                                           side_grasp=("ee_b",) if action is ProbeAction.FOLD else (),
+                                           place=(self.place_offset, self.place_yaw))
+        self.model = compile_model(xml, f"probing station for {label}")
+        self.data = mujoco.MjData(self.model)
+        mujoco.mj_forward(self.model, self.data)
+        self.renderer = ModelRenderer(self.model, img["width"], img["height"])
+        m = self.model
+        self._act = {ee: [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{ee}_{j}_act") for j in EE_JOINTS] for ee in EES}
+        self._ee_body = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, ee) for ee in EES}
+        self._obj_bodies = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in self.body_names])
+        self._is_obj_geom = np.isin(m.geom_bodyid, self._obj_bodies)
+        self._weld = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}") for ee in self.grasp_bodies}
+        self.grasped: list[str] = []
+
+    # ------------------------------------------------------------------ where to act
+
+    def _plan_geometry(self) -> None:
+        """Grasp points and parking poses from the *perceived* size; which body is under the fingers from the world."""
+        ee_cfg, act = self.cfg["end_effector"], self.cfg["actions"]
+        length = max(self.target.extent) if self.action is not ProbeAction.PUSH else 0.0
+        height = max(self.target.height, 0.001)
+        inset = act["grasp_inset"] * length
+        top = self.table_h + height
+        off = np.array(ee_cfg["home_offset"], float)
+        spread = ee_cfg["park_spread"]
+        self.grasp_points: dict[str, np.ndarray] = {}
+        # ee_a pushes, or holds one end while ee_b moves the other
+        self.roles = ({"ee_a": "moving", "ee_b": "moving"} if self.action is ProbeAction.PUSH
+                      else {"ee_a": "holding", "ee_b": "moving"})
+        if self.action is ProbeAction.PUSH:
+            self.grasp_points["ee_a"] = np.array([0.0, 0.0, top + act["push"]["clearance"]])
+            self.homes = {"ee_a": np.array([0.0, 0.0, top]) + np.array(ee_cfg["push_park"], float),
+                          "ee_b": np.array([max(self.target.extent) / 2 + spread + 0.04, 0.0, top]) + off}
+        else:
+            self.grasp_points["ee_a"] = np.array([-length / 2 + inset, 0.0, top])
+            self.grasp_points["ee_b"] = np.array([length / 2 - inset, 0.0, top])
+            self.homes = {ee: p + off + np.array([spread * (-1 if ee == "ee_a" else 1), 0, 0])
+                          for ee, p in self.grasp_points.items()}
+        # A gripper closes on the piece of the object nearest its fingertips, if any is within reach.
+        self.grasp_bodies: dict[str, int] = {}
+        if self.action is ProbeAction.PUSH:
+            return
+        ex, ey, ez = self.objm.extents
+        c, s_ = math.cos(-self.place_yaw), math.sin(-self.place_yaw)
+        for ee, p in self.grasp_points.items():
+            w = p - np.array([self.place_offset[0], self.place_offset[1], self.table_h])
+            local = np.array([c * w[0] - s_ * w[1], s_ * w[0] + c * w[1], w[2]])
+            if abs(local[0]) > ex / 2 + 0.01 or abs(local[1]) > ey / 2 + 0.01 or local[2] > ez + 0.02:
+                continue
+            d = [np.linalg.norm(np.array(b.pos) - local) for b in self.objm.bodies]
+            self.grasp_bodies[ee] = int(np.argmin(d))
+
+    def plan(self) -> Plan:
+        act = self.cfg["actions"]
+        homes = {ee: Pose(h.copy()) for ee, h in self.homes.items()}
+        pre = {ee: Pose(p + np.array([0, 0, 0.03])) for ee, p in self.grasp_points.items()}
+        at = {ee: Pose(p.copy()) for ee, p in self.grasp_points.items()}
+        still = lambda poses: (lambda s: dict(poses))  # noqa: E731
+
+        def approach(s: float) -> dict[str, Pose]:
+            out = dict(homes)
+            for ee in at:
+                out[ee] = _lerp(homes[ee], pre[ee], s / 0.6) if s < 0.6 else _lerp(pre[ee], at[ee], (s - 0.6) / 0.4)
+            return out
+
+        if self.action is ProbeAction.PUSH:
+            p = act["push"]
+            depth = p["depth_fraction"] * self.target.height
+            start = at["ee_a"]
+            low = Pose(start.pos - np.array([0, 0, p["clearance"] + depth]))
+            deform = lambda s: {**homes, "ee_a": _lerp(start, low, s)}  # noqa: E731
+            end_pose = low
+            recover = lambda s: {**homes, "ee_a": _lerp(low, start, s)}  # noqa: E731
+            travel = float(depth)  # what counts is how far below the top the pad is told to go
+            acting = "ee_a"
+        elif self.action is ProbeAction.BEND:
+            b = act["bend"]
+            phi_max = math.radians(b["angle"])
+            a_pos, b_pos = at["ee_a"].pos, at["ee_b"].pos
+            chord = float(np.linalg.norm(b_pos - a_pos))
+
+            def arc(phi: float) -> Pose:
+                # the grasped end moves as the end of a circular arc of fixed length starting at the other grasp
+                if phi < 1e-6:
+                    return Pose(b_pos.copy())
+                r = chord / phi
+                return Pose(a_pos + np.array([r * math.sin(phi), r * (1 - math.cos(phi)), 0.0]), yaw=phi)
+
+            deform = lambda s: {"ee_a": at["ee_a"], "ee_b": arc(_smooth(s) * phi_max)}  # noqa: E731
+            back_to = phi_max * (1 - b["recover_fraction"])
+            end_pose = arc(back_to)
+            recover = lambda s: {"ee_a": at["ee_a"], "ee_b": arc(phi_max + (back_to - phi_max) * _smooth(s))}  # noqa: E731
+            travel = float(np.linalg.norm(arc(phi_max).pos - b_pos))
+            acting = "ee_b"
+        else:
+            fo = act["fold"]
+            th_max, th_back = math.radians(fo["angle"]), math.radians(fo["recover_to"])
+            a_pos, b_pos = at["ee_a"].pos, at["ee_b"].pos
+            xc = (a_pos[0] + b_pos[0]) / 2
+            r = b_pos[0] - xc
+            z0 = b_pos[2] + fo["clearance"]
+
+            def over(th: float) -> Pose:
+                # the grasped edge turns about the fold line in the middle, lifting and flipping with the wrist
+                return Pose(np.array([xc + r * math.cos(th), b_pos[1], z0 + r * math.sin(th) - fo["clearance"] * math.cos(th)]),
+                            pitch=th)
+
+            deform = lambda s: {"ee_a": at["ee_a"], "ee_b": over(_smooth(s) * th_max)}  # noqa: E731
+            end_pose = over(th_back)
+            recover = lambda s: {"ee_a": at["ee_a"], "ee_b": over(th_max + (th_back - th_max) * _smooth(s))}  # noqa: E731
+            travel = float(np.linalg.norm(over(th_max).pos - b_pos))
+            acting = "ee_b"
+
+        held = {ee: (end_pose if ee == acting else at[ee]) for ee in at}
+        lifted = {ee: Pose(p.pos + np.array([0, 0, 0.05]), p.yaw, p.pitch) for ee, p in held.items()}
+
+        def release(s: float) -> dict[str, Pose]:
+            out = dict(homes)
+            for ee in held:
+                out[ee] = _lerp(held[ee], lifted[ee], s / 0.4) if s < 0.4 else _lerp(lifted[ee], homes[ee], (s - 0.4) / 0.6)
+            return out
+
+        deform_end = deform(1.0)
+        return Plan([
+            Segment("settle", act["settle"], still(homes)),
+            Segment("approach", act["approach"], approach),
+            Segment("deform", act["deform"], deform, on_start=self._grasp),
+            Segment("hold", act["hold"], still(deform_end)),
+            Segment("recover", act["recover"], recover),
+            Segment("release", act["release"], release, on_start=self._release),
+            Segment("settle_after", act["final_settle"], still(homes)),
+        ], acting=acting, deform_travel=travel, grasp_points=self.grasp_points)
+
+    # ------------------------------------------------------------------ grasping
+
+    def _grasp(self) -> None:
+        import mujoco
+
+        m, d = self.model, self.data
+        for ee, eq in self._weld.items():
+            b1, b2 = m.eq_obj1id[eq], m.eq_obj2id[eq]
+            q1inv = np.zeros(4)
+            mujoco.mju_negQuat(q1inv, d.xquat[b1])
+            rel = np.zeros(4)
+            mujoco.mju_mulQuat(rel, q1inv, d.xquat[b2])
+            m.eq_data[eq, 0:3] = 0.0
+            m.eq_data[eq, 3:6] = d.xmat[b1].reshape(3, 3).T @ (d.xpos[b2] - d.xpos[b1])
+            m.eq_data[eq, 6:10] = rel
+            d.eq_active[eq] = 1
+            self.grasped.append(ee)
+
+    def _release(self) -> None:
+        for eq in self._weld.values():
+            self.data.eq_active[eq] = 0
+
+    # ------------------------------------------------------------------ running
+
+    def _command(self, poses: dict[str, Pose]) -> None:
+        for ee, pose in poses.items():
+            rel = pose.pos - self.homes[ee]
+            vals = (rel[0], rel[1], rel[2], pose.yaw, pose.pitch)
+            for a, v in zip(self._act[ee], vals):
+                self.data.ctrl[a] = v
+
+    def _check(self, t: float) -> None:
+        """Stop with the object's name when the simulation stops being physical."""
+        d, lim = self.data, self.cfg["simulation"]
+        problem = ""
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+            problem = "the state became NaN"
+        else:
+            speed = float(np.max(np.linalg.norm(d.cvel[self._obj_bodies, 3:], axis=1)))
+            root = d.xpos[self._obj_bodies[0]]
+            if speed > lim["max_speed"]:
+                problem = f"a part moved at {speed:.1f} m/s (limit {lim['max_speed']})"
+            elif np.linalg.norm(root[:2]) > lim["max_escape"] or root[2] < self.table_h - 0.05:
+                problem = f"the object left the station (at {root[0]:.2f}, {root[1]:.2f}, {root[2]:.2f})"
+            elif d.ncon:
+                con = d.contact[: d.ncon]
+                mine = self._is_obj_geom[con.geom1] | self._is_obj_geom[con.geom2]
+                if np.any(mine):
+                    depth = float(-np.min(con.dist[mine]))
+                    if depth > lim["max_penetration"]:
+                        problem = f"a contact penetrated {depth * 1000:.1f} mm (limit {lim['max_penetration'] * 1000:.1f} mm)"
+        if problem:
+            raise ProbeplanError(f"simulation of {self.label} became unstable during {self.action.value} at "
+                                 f"t={t:.2f} s: {problem}")
+
+    def _render(self, hidden=()) -> dict[str, np.ndarray]:
+        return {v: self.renderer.render(self.data, v, hidden_groups=hidden) for v in self.cameras}
+
+    def run(self) -> ProbeRecord:
+        import mujoco
+
+        wall0 = time.perf_counter()
+        plan = self.plan()
+        m, d = self.model, self.data
+        dt = m.opt.timestep
+        every = max(1, int(round(0.01 / dt)))           # sensing at 100 Hz
+        times, pos, force, phases, extra = [], [], [], [], {k: [] for k in
+                                                            ("cmd_x", "cmd_y", "cmd_z", "torque", "other_force")}
+        images: dict[str, dict[str, np.ndarray]] = {}
+        background: dict[str, np.ndarray] = {}
+        other = "ee_b" if plan.acting == "ee_a" else "ee_a"
+        t, step = 0.0, 0
+        self._command(plan.segments[0].poses(0.0))
+        for seg in plan.segments:
+            if seg.on_start:
+                seg.on_start()
+            n = max(1, int(round(seg.duration / dt)))
+            for i in range(n):
+                poses = seg.poses((i + 1) / n)
+                self._command(poses)
+                mujoco.mj_step(m, d)
+                t += dt
+                step += 1
+                if step % 10 == 0:
+                    self._check(t)
+                if step % every == 0:
+                    a = self._act[plan.acting]
+                    times.append(t)
+                    pos.append(d.xpos[self._ee_body[plan.acting]].copy())
+                    force.append(float(np.linalg.norm(d.actuator_force[a[:3]])))
+                    cmd = poses[plan.acting].pos
+                    extra["cmd_x"].append(cmd[0]), extra["cmd_y"].append(cmd[1]), extra["cmd_z"].append(cmd[2])
+                    extra["torque"].append(float(np.linalg.norm(d.actuator_force[a[3:]])))
+                    extra["other_force"].append(float(np.linalg.norm(d.actuator_force[self._act[other][:3]])))
+                    phases.append(seg.phase)
+            self._check(t)
+            if seg.phase == "settle":
+                images["before"] = self._render()
+                background = self._render(hidden=(GROUP_OBJECT,))
+            elif seg.phase == "hold":
+                images["during"] = self._render()
+        images["after"] = self._render()
+        sensing = SensingSeries(np.array(times), np.array(pos), np.array(force), phases,
+                                {k: np.array(v) for k, v in extra.items()})
+        sensing.extra["grasped"] = np.full(len(times), float(len(self.grasped)))
+        sensing.extra["commanded_travel"] = np.full(len(times), plan.deform_travel)
+        record = ProbeRecord(self.action, self.target, {ph: images[ph] for ph in PHASES}, background,
+                             dict(self.cameras), sensing, sim_time_s=t, wall_time_s=time.perf_counter() - wall0,
+                             table_height=self.table_h)
+        self.renderer.close()
+        return record
+
+
+def run_probe(spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str) -> ProbeRecord:
+    t0 = time.perf_counter()
+    station = Station(spec, target, action, cfg, seed, label)
+    record = station.run()
+    record.wall_time_s = time.perf_counter() - t0
+    return record
+
+
+def summarize(record: ProbeRecord) -> dict:
+    """What the robot felt: peak force and how far the acting end effector got, during the deforming motion."""
+    s = record.sensing
+    ph = np.array(s.phase)
+    active = np.isin(ph, ["deform", "hold"])
+    if not np.any(active):
+        return {}
+    idx = np.nonzero(active)[0]
+    start = s.ee_position[idx[0]]
+    achieved = float(np.linalg.norm(s.ee_position[idx[-1]] - start))
+    commanded = float(s.extra["commanded_travel"][0]) if "commanded_travel" in s.extra else 0.0
+    out = {
+        "peak_force_n": round(float(s.force[active].max()), 3),
+        "mean_force_hold_n": round(float(s.force[ph == "hold"].mean()), 3) if np.any(ph == "hold") else 0.0,
+        "commanded_travel_m": round(commanded, 4),
+        "achieved_travel_m": round(achieved, 4),
+        "travel_ratio": round(achieved / commanded, 3) if commanded > 0 else 0.0,
+        "grippers_closed": int(s.extra["grasped"][0]) if "grasped" in s.extra else 0,
+    }
+    if record.action is ProbeAction.PUSH:
+        # the pad first feels the object where the force rises; how far it got below that is the indentation
+        touching = idx[s.force[idx] > 1.0]
+        if len(touching):
+            z_contact = float(s.ee_position[touching[0], 2])
+            indentation = z_contact - float(s.ee_position[idx, 2].min())
+            out["contact_height_m"] = round(z_contact - record.table_height, 4)
+        else:
+            indentation = 0.0
+            out["contact_height_m"] = None
+        out["indentation_m"] = round(indentation, 4)
+        out["achieved_travel_m"] = out["indentation_m"]
+        out["travel_ratio"] = round(indentation / commanded, 3) if commanded > 0 else 0.0
+    return out
