@@ -1,0 +1,88 @@
+"""bench probing (Table 1c, Fig. 8) on tiny sweeps: trial selection, a user's spec directory, and the
+language-model variants through replay cassettes on real probes."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from probeplan.bench.benchmark import SweepOptions, get_benchmark
+from probeplan.bench.harness import run_sweep
+from probeplan.bench.probing import user_truth
+from probeplan.bench.trial import Trial
+from probeplan.lab.spec import library_dir
+from probeplan.llm.cassette import FORMAT
+from probeplan.model import ProbeplanError, Property
+
+
+def _answer(prop: str) -> str:
+    return f"1. Reasoning\n    - What the three images show.\n\n2. Result\n    - Property: '{prop}'\n"
+
+
+def _cassette(directory: Path, trial: Trial, prop: str) -> None:
+    (directory / f"{trial.slug}.json").write_text(json.dumps(
+        {"format": FORMAT, "responses": {"probe": [_answer(prop)]}, "meta": {"backend": "hand-written"}}))
+
+
+def test_default_trials_cover_the_14_objects_and_the_lookalikes_for_the_papers_methods():
+    b = get_benchmark("probing")
+    trials = b.trials(SweepOptions(trials=2, methods=("image", "robot"), llm="replay:x"))
+    cases = {(t.method, t.case) for t in trials}
+    assert {c for m, c in cases if m == "image"} == {str(i) for i in range(1, 15)}
+    assert {c for m, c in cases if m == "robot"} == {str(i) for i in range(1, 15)} | {"A", "B", "C"}
+    assert len(trials) == 2 * (14 + 17)
+    # every method sees the same scene for a given object and trial index
+    seeds = {(t.case, t.index): set() for t in trials}
+    for t in trials:
+        seeds[(t.case, t.index)].add(t.scene_seed)
+    assert all(len(s) == 1 for s in seeds.values())
+    with pytest.raises(ProbeplanError, match="unknown paper object 'Z'"):
+        b.trials(SweepOptions(objects=("Z",)))
+
+
+def test_user_truth_file_formats(tmp_path):
+    assert user_truth(tmp_path) == {}
+    (tmp_path / "truth.yaml").write_text("cable: is_bendable\nsheet: {property: plastic}\n")
+    assert user_truth(tmp_path) == {"cable": Property.BENDABLE, "sheet": Property.PLASTIC}
+    (tmp_path / "truth.yaml").write_text("cable: [1, 2]\n")
+    with pytest.raises(ProbeplanError, match="cable: expected a property"):
+        user_truth(tmp_path)
+
+
+def test_llm_robot_variant_on_paper_and_user_objects(tmp_path):
+    cassettes = tmp_path / "cassettes"
+    cassettes.mkdir()
+    llm = f"replay:{cassettes}"
+    # paper object 10 (black cable, bendable): right once, wrong once
+    _cassette(cassettes, Trial("probing", "robot", "10", 0, 0, llm=llm), "is_bendable")
+    _cassette(cassettes, Trial("probing", "robot", "10", 1, 0, llm=llm), "is_rigid")
+    res = run_sweep(["probing"], SweepOptions(trials=2, objects=("10",), methods=("robot",), llm=llm),
+                    tmp_path / "paper", workers=2, progress=False)
+    run = res.runs[0]
+    assert not run.failed, [r["error"] for r in run.failed]
+    assert {r["result"]["action"] for r in run.records} == {"bend"}
+    assert run.summary.metrics["by_object"]["10"]["robot"] == 50.0
+    report = (tmp_path / "paper" / "report.md").read_text()
+    assert "| 10 | 1 | B | 50.00 | 0.00 | 0.00 | 100.00 | 100.00 |" in report
+
+    # a user's directory: two spec files, the truth known for one of them
+    objects = tmp_path / "objects"
+    objects.mkdir()
+    shutil.copy(library_dir() / "paper_10.yaml", objects / "cable.yaml")
+    shutil.copy(library_dir() / "lookalike_C.yaml", objects / "sheet.yaml")
+    (objects / "truth.yaml").write_text("cable: is_bendable\n")
+    variant = f"objects={objects.resolve()}"
+    _cassette(cassettes, Trial("probing", "robot", "cable", 0, 0, llm=llm, variant=variant), "is_bendable")
+    _cassette(cassettes, Trial("probing", "robot", "sheet", 0, 0, llm=llm, variant=variant), "is_plastic")
+    res = run_sweep(["probing"], SweepOptions(trials=1, objects_dir=str(objects.resolve()), methods=("robot",),
+                                              llm=llm), tmp_path / "user", workers=2, progress=False)
+    run = res.runs[0]
+    assert not run.failed, [r["error"] for r in run.failed]
+    by = {r["case"]: r["result"] for r in run.records}
+    assert by["cable"]["correct"] is True and by["sheet"]["correct"] is None
+    assert by["sheet"]["action"] == "fold" and by["sheet"]["decided"] == "is_plastic"
+    report = (tmp_path / "user" / "report.md").read_text()
+    assert "| cable | is_bendable | 100.00 |" in report and "| sheet | (unknown) | is_plastic ×1 |" in report
