@@ -132,7 +132,7 @@ def test_layout_has_no_overlap_and_every_object_shows_in_both_views(lab):
                 u, w = cam.project([[o.position[0], o.position[1], views.table_height + o.extents[2] / 2]])[0]
                 x0, y0 = int(max(u - 6, 0)), int(max(w - 6, 0))
                 window = changed[v][y0:int(w + 7), x0:int(u + 7)]
-                assert window.mean() > 0.2, (n, o.spec, v)
+                assert window.sum() >= 8, (n, o.spec, v)  # a thin wire covers only a few pixels
 
 
 def test_background_is_the_empty_table(lab):
