@@ -86,6 +86,9 @@ def test_flooding_stdout_is_stopped():
     ("x: 'int' = 1\n", "string annotations"),
     ("class A:\n    def __getattribute__(self, n):\n        pass\n", "defining '__getattribute__'"),
     ("__name__ = 'x'\n", "name '__name__'"),
+    ("match print:\n    case object(__self__=m):\n        pass\n", "attribute '__self__' is not allowed in a class"),
+    ("import typing\nref = typing.get_args(typing.List['1'])[0]\nref._evaluate({}, {}, frozenset())\n",
+     "private attribute '_evaluate'"),
 ])
 def test_static_check_refuses(source, message):
     with pytest.raises(PolicyViolation, match=message):
@@ -98,6 +101,12 @@ def test_static_check_allows_what_the_papers_scripts_use():
         "@dataclass\nclass O:\n    name: str\n    tags: List[str] = field(default_factory=list)\n"
         "class Action:\n    def __init__(self, name: str = 'UR5'):\n        self.name = name\n"
         "if __name__ == '__main__':\n    print(f'pick {O(\"x\").name}')\n"))
+
+
+def test_a_forward_reference_cannot_be_evaluated_with_full_builtins():
+    v = validate_script("import typing\nref = typing.get_args(typing.List[\"__import__('os').getuid()\"])[0]\n"
+                        "print(ref._evaluate({}, {}, frozenset()))\n")
+    assert v.blocked == "refused: line 3: private attribute '_evaluate' is not allowed" and v.output == []
 
 
 def test_allowed_modules_do_not_lead_to_other_modules():

@@ -154,15 +154,18 @@ def bench_planner_cmd(
     planner: Annotated[str, typer.Option("--planner", metavar="NAME", help="Planner to time.")] = "fast-downward-opt",
     validate: Annotated[bool, typer.Option(
         "--validate", help="Also time both validators on each plan (not part of plan time).")] = False,
+    full_search: Annotated[bool, typer.Option(
+        "--full-search", help="Search the whole problem, without the symmetry reduction (for comparison).")] = False,
     as_json: JsonOption = False,
 ) -> None:
     """Plan time for synthetic scenes of 10, 100 and 1000 objects (target: 1000 in ≤ 5 s)."""
     from ..planning.benchmark import bench_planner
 
-    data = bench_planner(_sizes(sizes), repeat, planner, validate)
+    data = bench_planner(_sizes(sizes), repeat, planner, validate, reduce_symmetry=not full_search)
 
     def human(d: dict) -> None:
-        print(f"planner {d['planner']}, target {d['target']}")
+        how = "symmetry reduction" if d["symmetry_reduction"] else "full search"
+        print(f"planner {d['planner']} ({how}), target {d['target']}")
         for r in d["sizes"]:
             extra = ""
             if "pddl_validate_s" in r:

@@ -28,13 +28,16 @@ def synthetic_task(size: int) -> Task:
 
 
 def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLANNER,
-                  validate: bool = False) -> dict:
-    """Median, min and max plan time per size (unified-planning is loaded before timing starts)."""
+                  validate: bool = False, reduce_symmetry: bool = True) -> dict:
+    """Median, min and max plan time per size (unified-planning is loaded before timing starts).
+
+    ``reduce_symmetry=False`` times Fast Downward on the whole problem instead, for comparison.
+    """
     from ..domain import build_problem, up_environment
     from ..validation import validate_pddl_plan, validate_script
 
     up_environment()
-    engine = create_planner(planner)
+    engine = create_planner(planner, reduce_symmetry=reduce_symmetry)
     rows = []
     for size in sizes:
         problem = PlanningProblem.from_task(synthetic_task(size))
@@ -63,6 +66,7 @@ def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLAN
     target = next((r for r in rows if r["size"] == TARGET_SIZE), None)
     return {
         "planner": engine.name,
+        "symmetry_reduction": reduce_symmetry,
         "sizes": rows,
         "target": f"{TARGET_SIZE} objects in <= {TARGET_SECONDS:g} s",
         "target_met": None if target is None else target["median_s"] <= TARGET_SECONDS,

@@ -15,7 +15,7 @@ directory are the parent's business):
    as root, the unprivileged user ``nobody``;
 2. a static check of the script's syntax tree (:func:`check_tree`): imports from
    a short whitelist, no ``exec`` / ``eval`` / ``open`` / ``__import__`` and the
-   like, no dunder attributes, no frame or code-object attributes;
+   like, no dunder or other underscore attributes, no frame or code-object attributes;
 3. execution with a restricted set of builtins, an import function that honours
    the whitelist, and modules handed over as read-only views that expose neither
    private names nor other modules.
@@ -124,6 +124,9 @@ def check_tree(tree: ast.AST) -> None:
         elif isinstance(node, ast.Attribute):
             if _is_dunder(node.attr):
                 raise PolicyViolation(line, f"dunder attribute {node.attr!r} is not allowed")
+            if node.attr.startswith("_"):
+                # Library objects keep sharp tools behind single underscores (typing.ForwardRef._evaluate).
+                raise PolicyViolation(line, f"private attribute {node.attr!r} is not allowed")
             if node.attr in FORBIDDEN_ATTRIBUTES:
                 raise PolicyViolation(line, f"attribute {node.attr!r} is not allowed")
         elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
@@ -145,6 +148,11 @@ def check_tree(tree: ast.AST) -> None:
             for name in node.names:
                 if _is_dunder(name) or name in FORBIDDEN_NAMES:
                     raise PolicyViolation(line, f"name {name!r} is not allowed")
+        elif isinstance(node, ast.MatchClass):
+            # ``case C(attr=x)`` reads ``attr`` by name, like an attribute access.
+            for attr in node.kwd_attrs:
+                if attr.startswith("_") or attr in FORBIDDEN_ATTRIBUTES:
+                    raise PolicyViolation(line, f"attribute {attr!r} is not allowed in a class pattern")
         elif isinstance(node, ast.keyword):
             if node.arg and _is_dunder(node.arg):
                 raise PolicyViolation(line, f"keyword {node.arg!r} is not allowed")
