@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..model import ProbeplanError
 from .schema import Condition, Domain, Fact, Requires, SomeInBin
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -107,9 +108,12 @@ def pddl_texts(problem: Any) -> tuple[str, str]:
 
 def write_pddl(problem: Any, out_dir: Path) -> tuple[Path, Path]:
     """Write ``domain.pddl`` and ``problem.pddl`` into ``out_dir``; return their paths."""
-    out_dir.mkdir(parents=True, exist_ok=True)
     domain_text, problem_text = pddl_texts(problem)
     d, p = out_dir / "domain.pddl", out_dir / "problem.pddl"
-    d.write_text(domain_text)
-    p.write_text(problem_text)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        d.write_text(domain_text)
+        p.write_text(problem_text)
+    except OSError as e:
+        raise ProbeplanError(f"cannot write PDDL to {out_dir}: {e.strerror or e}") from None
     return d, p

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Union
 
-from ..model import Primitive, Property
+from ..model import PROPERTY_MEANINGS, Primitive, Property
 
 
 class PredicateKind(str, Enum):
@@ -47,8 +47,6 @@ DOMAIN_PREDICATES: tuple[Predicate, ...] = (IN_BIN, IS_BENT, IS_FOLDED, IS_PUSHE
 
 
 def property_predicate(prop: Property) -> Predicate:
-    from ..model import PROPERTY_MEANINGS
-
     return Predicate(prop.value, PredicateKind.PROPERTY, True, PROPERTY_MEANINGS[prop])
 
 

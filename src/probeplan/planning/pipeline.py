@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..domain import build_problem, write_pddl
-from ..model import Task, optimal_plan_length
+from ..model import ProbeplanError, Task, optimal_plan_length
 from ..validation import DEFAULT_TIMEOUT_S, PddlVerdict, ScriptVerdict, validate_pddl_plan, validate_script
 from .base import DEFAULT_PLANNER, PlanningProblem, PlanResult, create_planner
 
@@ -56,11 +56,15 @@ class PlanReport:
 
 
 def write_outputs(problem: PlanningProblem, result: PlanResult, up_problem, out_dir: Path) -> dict[str, Path]:
-    out_dir.mkdir(parents=True, exist_ok=True)
+    """plan.py (the script), goal.md, plan.txt, domain.pddl and problem.pddl in ``out_dir``."""
     files = {"python_script": out_dir / "plan.py", "goal_table": out_dir / "goal.md", "plan": out_dir / "plan.txt"}
-    files["python_script"].write_text(result.script)
-    files["goal_table"].write_text(problem.instance.goal_markdown())
-    files["plan"].write_text("".join(f"{line}\n" for line in result.steps))
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        files["python_script"].write_text(result.script)
+        files["goal_table"].write_text(problem.instance.goal_markdown())
+        files["plan"].write_text("".join(f"{line}\n" for line in result.steps))
+    except OSError as e:
+        raise ProbeplanError(f"cannot write to {out_dir}: {e.strerror or e}") from None
     files["domain_pddl"], files["problem_pddl"] = write_pddl(up_problem, out_dir)
     return files
 
