@@ -99,3 +99,19 @@ def test_llm_detection_and_naming_through_replay_cassettes(tmp_path):
     assert by_obj["1"]["total"] == 100.0 and by_obj["2"]["total"] == 100.0
     report = (tmp_path / "out" / "report.md").read_text()
     assert "| None | 2 | 50.00 | 50.00 | 0.00 | 97.63 | 1.84 | 0.53 |" in report
+
+
+def test_an_unusable_model_answer_scores_as_a_wrong_one_not_a_failed_trial(tmp_path):
+    cassettes = tmp_path / "cassettes"
+    cassettes.mkdir()
+    llm = f"replay:{cassettes}"
+    bad = json.dumps({"format": FORMAT, "responses": {"name_objects": [DESCRIBE, "no list", "still none", "nope"]}})
+    (cassettes / f"{Trial('naming', 'llm', '1', 0, 0, llm=llm).slug}.json").write_text(bad)
+    (cassettes / f"{Trial('detection', 'graph', '1', 0, 0, llm=llm).slug}.json").write_text(bad)
+    opts = SweepOptions(trials=1, instances=(1,), methods=("graph", "llm"), llm=llm)
+    det, nam = run_sweep(["detection", "naming"], opts, tmp_path / "out", workers=1, progress=False).runs
+    assert not det.failed and not nam.failed
+    d = det.records[0]["result"]
+    assert (d["success"], d["missed"], d["found"]) == (False, 3, 0) and "no usable answer" in d["no_answer"]
+    n = nam.records[0]["result"]
+    assert not any(o["dim_ok"] or o["shape_ok"] for o in n["objects"]) and "no usable answer" in n["no_answer"]

@@ -4,7 +4,8 @@ Methods: ``offline`` (our detector, scored by table position against the lab's
 layout) and the language model shown the two views annotated four ways,
 ``none``, ``bb``, ``graph``, ``bb+graph`` (scored by count: the model's list
 has no positions, so a missing object is a shorter list and a hallucination a
-longer one). Missing and hallucination rates are shares of trials, as the
+longer one; an answer the stage could not use after its corrections counts
+as nothing found). Missing and hallucination rates are shares of trials, as the
 paper's add up to 100 % with the success rate.
 """
 
@@ -13,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..dataset import INSTANCE_NUMBERS
+from ..model import ProbeplanError
 from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
 from .paper import paper
 from .plots import grouped_bars
@@ -62,7 +64,12 @@ class DetectionBenchmark(Benchmark):
             found = [o.name for o in cap.found]
         else:
             cap = stages.capture_instance(int(trial.case), trial.scene_seed)
-            found = stages.llm_names(trial, cap, trial.method, expected_count=None)
+            try:
+                found = stages.llm_names(trial, cap, trial.method, expected_count=None)
+            except ProbeplanError as e:
+                if not stages.is_no_answer(e):
+                    raise
+                return self._no_answer(trial, cap, str(e))
             score = stages.score_found(cap, names=found)
         n = len(cap.truth_names)
         missed = max(0, n - len(found)) if trial.method != "offline" else score.missed
@@ -71,8 +78,16 @@ class DetectionBenchmark(Benchmark):
                 "missed": missed, "hallucinated": extra, "success": missed == 0 and extra == 0,
                 "names": found}
 
+    @staticmethod
+    def _no_answer(trial: Trial, cap, error: str) -> dict:
+        """The model gave no usable object list: nothing detected."""
+        n = len(cap.truth_names)
+        return {"instance": int(trial.case), "scene_seed": trial.scene_seed, "objects": n, "found": 0,
+                "missed": n, "hallucinated": 0, "success": False, "names": [], "no_answer": error}
+
     def csv_fields(self, records: list[dict]) -> list[str]:
-        return ["instance", "scene_seed", "objects", "found", "missed", "hallucinated", "success", "names"]
+        return ["instance", "scene_seed", "objects", "found", "missed", "hallucinated", "success", "names",
+                "no_answer"]
 
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         pp = paper("detection")

@@ -6,7 +6,8 @@ names, matched to the true objects by table position) and ``llm`` (the
 language model naming the objects from the BB+Graph views with the detected
 count, matched by the best agreement of names, since its list has no
 positions). Colour is scored too but, as in the paper, not part of the total.
-An object that got no name counts as wrong on every part.
+An object that got no name (missed, or the model's answer unusable after
+the stage's corrections) counts as wrong on every part.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..dataset import INSTANCE_NUMBERS
+from ..model import ProbeplanError
 from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
 from .paper import paper
 from .plots import grouped_bars
@@ -58,12 +60,18 @@ class NamingBenchmark(Benchmark):
     def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
         from . import stages
 
+        no_answer = ""
         if trial.method == "offline":
             cap = stages.offline_scene(int(trial.case), trial.scene_seed, opts.cache_dir)
             score = stages.score_found(cap)
         else:
             cap = stages.capture_instance(int(trial.case), trial.scene_seed)
-            names = stages.llm_names(trial, cap, "bb+graph", expected_count=len(cap.perception.objects))
+            try:
+                names = stages.llm_names(trial, cap, "bb+graph", expected_count=len(cap.perception.objects))
+            except ProbeplanError as e:
+                if not stages.is_no_answer(e):
+                    raise
+                names, no_answer = [], str(e)      # the model named nothing usable: every object unnamed
             score = stages.score_llm_names(cap, names)
         objects = []
         for o in score.objects:
@@ -72,10 +80,10 @@ class NamingBenchmark(Benchmark):
                             "predicted": o.predicted, "dim_ok": dim_ok, "shape_ok": shape_ok, "color_ok": color_ok})
         return {"instance": int(trial.case), "scene_seed": trial.scene_seed, "objects": objects,
                 "missed": score.missed, "phantoms": score.phantoms,
-                "all_ok": all(o["dim_ok"] and o["shape_ok"] for o in objects)}
+                "all_ok": all(o["dim_ok"] and o["shape_ok"] for o in objects), "no_answer": no_answer}
 
     def csv_fields(self, records: list[dict]) -> list[str]:
-        return ["instance", "scene_seed", "all_ok", "missed", "phantoms", "objects"]
+        return ["instance", "scene_seed", "all_ok", "missed", "phantoms", "no_answer", "objects"]
 
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         pp = paper("naming")["objects"]

@@ -111,10 +111,15 @@ class ProbingBenchmark(Benchmark):
 
         spec, name, truth = self._object(trial, opts)
         probe = stages.probe_object(spec, trial.scene_seed, name=name)
-        decided, evidence = stages.decide_property(trial, probe)
+        try:
+            decided, evidence = stages.decide_property(trial, probe)
+        except ProbeplanError as e:
+            if not stages.is_no_answer(e):
+                raise
+            decided, evidence = None, {"no_answer": str(e)}   # the model decided nothing usable: wrong
         return {
             "object": trial.case, "spec": Path(spec).stem, "name": probe.name, "action": probe.action,
-            "truth": truth.value if truth else None, "decided": decided.value,
+            "truth": truth.value if truth else None, "decided": decided.value if decided else None,
             "correct": None if truth is None else decided == truth, "scene_seed": trial.scene_seed,
             "probe_wall_s": round(probe.wall_s, 3), "evidence": evidence,
         }
@@ -202,7 +207,8 @@ class ProbingBenchmark(Benchmark):
                 else:
                     counts: dict[str, int] = {}
                     for r in rs:
-                        counts[r["result"]["decided"]] = counts.get(r["result"]["decided"], 0) + 1
+                        d = r["result"]["decided"] or "(no answer)"
+                        counts[d] = counts.get(d, 0) + 1
                     row.append(", ".join(f"{k} ×{v}" for k, v in sorted(counts.items())))
             rows.append(row)
         s.tables.append(Table(f"Your objects ({opts.objects_dir})", ["object", "truth"] + methods, rows,

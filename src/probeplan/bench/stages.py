@@ -31,6 +31,16 @@ def _missing(*modules: str) -> str | None:
     return None
 
 
+def is_no_answer(error: ProbeplanError) -> bool:
+    """True when a language-model stage gave up on the model's answers (after its corrections).
+
+    That is the method failing, to be scored as a wrong answer, not the benchmark failing; the
+    stages raise it as a ProbeplanError whose message starts this way.
+    """
+    text = str(error)
+    return text.startswith("stage ") and "no usable answer" in text
+
+
 def chat_model(trial: Trial):
     """The chat model of an LLM trial (its own cassette under record:/replay:)."""
     from ..llm.spec import create_chat_model
