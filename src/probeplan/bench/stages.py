@@ -275,21 +275,18 @@ def probe_object(spec: str, seed: int, *, name: str | None = None) -> ProbeOutco
 
 
 def decide_property(trial: Trial, probe: ProbeOutcome) -> tuple[Any, dict]:
-    """The property the trial's method decides from the probe, and the evidence it gives for it."""
-    from ..model import ProbeAction
+    """The property the trial's method decides from the probe, and the evidence it gives for it.
 
+    Every method is a prober registered by name: ``measured`` offline, the language-model
+    variants with the trial's chat model.
+    """
     probers = _probers()
     if trial.method == "measured":
         d = probers.create("measured").decide(probe.record, probe.name)
         return d.property, d.evidence
     model = chat_model(trial)
     try:
-        if trial.method in probers.names():       # the language-model variants as registered probers
-            d = probers.create(trial.method, model=model).decide(probe.record, probe.name)
-            return d.property, d.evidence
-        from ..llm.stages import images_of, probe_property
-
-        r = probe_property(model, trial.method, images_of(probe.record), probe.name, ProbeAction(probe.action))
-        return r.property, {"reasoning": r.reasoning}
+        d = probers.create(trial.method, model=model).decide(probe.record, probe.name)
+        return d.property, d.evidence
     finally:
         model.close()
