@@ -51,6 +51,8 @@ def test_offline_planner_sweep_is_valid_and_optimal_at_round_0(tmp_path):
     report = (tmp_path / "report.md").read_text()
     assert "| 0 | 100.00 | 100.00 | 0 | 0 | 77.89 | 76.05 |" in report
     assert (tmp_path / "planning" / "fig9a_replanning.png").stat().st_size > 10_000
+    section = (tmp_path / "results.md").read_text()
+    assert section.startswith("## Results") and "| planning (Fig. 9a) | offline | success at round 0 (%) | 100.00 | 76.05 |" in section
     assert len((tmp_path / "planning" / "trials.csv").read_text().splitlines()) == 5
 
 

@@ -132,6 +132,10 @@ class Benchmark(abc.ABC):
         """PNG figures in the style of the paper's; none by default."""
         return []
 
+    def headline_rows(self, summary: Summary) -> list[list[Any]]:
+        """Rows ``[method, metric, ours, paper]`` for the short results table of the README."""
+        return []
+
     def csv_fields(self, records: list[dict]) -> list[str]:
         """Result fields that go into the CSV as columns (scalars); nested values go in as JSON."""
         keys: dict[str, None] = {}

@@ -117,6 +117,13 @@ class DetectionBenchmark(Benchmark):
                               "met": r["success"] == 100.0})
         return s
 
+    def headline_rows(self, summary: Summary) -> list[list]:
+        pp = paper("detection")
+        best = pp["BB+Graph"]["success"]
+        return [[PAPER_NAMES.get(m, m), "success (%)", r["success"],
+                 pp[PAPER_NAMES[m]]["success"] if m in PAPER_NAMES else f"{best:.2f} (BB+Graph)"]
+                for m, r in summary.metrics.items() if m != "headline"]
+
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
         pp = paper("detection")
         methods = [m for m in summary.metrics if m != "headline"]

@@ -129,6 +129,19 @@ class NamingBenchmark(Benchmark):
                               "met": worst >= 99.0})
         return s
 
+    def headline_rows(self, summary: Summary) -> list[list]:
+        pp = paper("naming")["objects"]
+        worst_paper = min(pp.items(), key=lambda kv: kv[1]["total"])
+        rows = []
+        for m, r in summary.metrics.items():
+            if m == "headline" or not r["by_object"]:
+                continue
+            w = r["worst_object"]
+            rows.append([m, f"dimension and shape right, all {r['names']} names (%)", r["total"], None])
+            rows.append([m, "lowest object (%)", f"{r['by_object'][w]['total']:.2f} (object {w})",
+                         f"{worst_paper[1]['total']:.2f} (object {worst_paper[0]})"])
+        return rows
+
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
         pp = paper("naming")["objects"]
         files = []

@@ -71,6 +71,11 @@ def write_outputs(result: "SweepResult") -> list[Path]:
     report = out / "report.md"
     write_atomically(report, render_report(result))
     files.append(report)
+    from .report import render_results_section
+
+    section = out / "results.md"
+    write_atomically(section, render_results_section(result))
+    files.append(section)
     summary = out / "summary.json"
     files.append(summary)
     write_atomically(summary, json.dumps(result.to_dict(), indent=2, default=str) + "\n")

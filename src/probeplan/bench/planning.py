@@ -139,6 +139,17 @@ class PlanningBenchmark(Benchmark):
                               "measured": f"{r['optimal_at_round_0']} %", "met": r["optimal_at_round_0"] == 100.0})
         return s
 
+    def headline_rows(self, summary: Summary) -> list[list]:
+        pp = paper("planning")
+        rows = []
+        for m, r in summary.metrics.items():
+            if m == "headline":
+                continue
+            rows.append([m, "success at round 0 (%)", r["overall"][0], pp["overall"][0]])
+            rows.append([m, f"success after {MAX_REPLANS} replans (%)", r["overall"][-1], pp["overall"][-1]])
+            rows.append([m, "optimal length at round 0 (%)", r["optimal_at_round_0"], None])
+        return rows
+
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
         pp = paper("planning")
         series = {}

@@ -218,6 +218,18 @@ class ProbingBenchmark(Benchmark):
         s.metrics["headline"] = [f"{m}: {v['accuracy']} % on objects with a known truth"
                                  for m, v in s.metrics["overall"].items()]
 
+    def headline_rows(self, summary: Summary) -> list[list]:
+        if "by_object" not in summary.metrics:
+            return [[m, "accuracy on objects with a known truth (%)", v["accuracy"], None]
+                    for m, v in summary.metrics.get("overall", {}).items()]
+        pp, pl = paper("probing"), paper("lookalikes")
+        rows = [[m, "accuracy, objects 1–14 (%)", v["accuracy"], pp["overall"].get(m)]
+                for m, v in summary.metrics["overall"].items() if v["trials"]]
+        rows += [[m, "accuracy, look-alikes 5, A, B, 7, C (%)", v,
+                  f"{pl['overall']:.2f} (robot and robot+tree together)"]
+                 for m, v in summary.metrics.get("lookalikes", {}).items()]
+        return rows
+
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
         if "by_object" not in summary.metrics:
             return []

@@ -85,3 +85,36 @@ def render_report(result: "SweepResult") -> str:
         for p in pngs:
             parts.append(f"![{b.name}: {p.stem}]({b.name}/{p.name})\n")
     return "\n".join(parts).rstrip() + "\n"
+
+
+def render_results_section(result: "SweepResult") -> str:
+    """A short "Results" section for the README: one headline table, the targets, and how to regenerate it."""
+    rows, targets = [], []
+    for run in result.runs:
+        if run.skipped_reason:
+            rows.append([run.benchmark.name, "–", f"not run: {run.skipped_reason}", "", ""])
+            continue
+        if run.summary is None:
+            continue
+        for method, metric, ours, theirs in run.benchmark.headline_rows(run.summary):
+            rows.append([f"{run.benchmark.name} ({run.benchmark.paper_ref.removeprefix('paper ')})", method, metric,
+                         ours, theirs])
+        targets += run.summary.targets
+    env, o = result.environment, result.options
+    parts = [
+        "## Results",
+        "",
+        f"Measured on this machine ({env.get('cpus')} CPUs) with `{result.command}` "
+        f"(seed {o.seed}, T = {o.trials}, language model: `{o.llm}`), in {result.wall_s / 60:.1f} minutes; "
+        f"probeplan {env.get('probeplan')}, MuJoCo {env.get('mujoco')}, Python {env.get('python')}. "
+        "The paper's numbers are GPT-4o's; it has no offline methods, so beside ours the paper column shows "
+        "its closest published figure, or nothing where it published none.",
+        "",
+        markdown_table(Table("Headline figures", ["benchmark", "method", "metric", "ours", "paper"], rows),
+                       heading="###"),
+    ]
+    if targets:
+        parts.append(markdown_table(Table("Targets", ["target", "measured", "met"],
+                                          [[t["target"], t["measured"], t["met"]] for t in targets]), heading="###"))
+    parts.append("The full tables, per-trial CSV/JSON and the figures are in the output directory's `report.md`.")
+    return "\n".join(parts).rstrip() + "\n"
