@@ -5,17 +5,20 @@
 # with lightness weighted by `lightness_weight` (< 1: shading and exposure change
 # lightness far more than hue). Names must be lower-case letters only.
 #
-# `transparent` has no reference colour: an object is transparent when it changes
-# the empty-table image only faintly (see `transparent` below), whatever its tint.
+# `transparent` has no reference colour: an object is transparent when the table
+# shows through it, i.e. its pixels I are the empty-table pixels B behind them seen
+# through a neutral tint, I = a*B + b, with the table still contributing a share `a`.
+# An opaque object is not explained that way (its pixels do not follow the table's),
+# or only with a near 0.
 lightness_weight: 0.5
 transparent:
-  # median colour distance |I - B| / 255 between the object's pixels and the empty
-  # table at the same pixels; opaque objects on a contrasting table are far above this.
-  max_table_difference: 0.16
+  min_table_share: 0.2      # a at least this …
+  max_table_share: 0.95     # … and at most this (above: the table itself)
+  max_residual: 0.2         # RMS misfit of I = a*B + b, as a share of the RMS of I - B
 colors:
   black:  [[20, 20, 20], [45, 45, 45]]
-  gray:   [[128, 128, 128], [95, 95, 95], [165, 165, 165]]
-  white:  [[245, 245, 245], [215, 215, 215]]
+  gray:   [[110, 110, 110], [150, 150, 150], [185, 185, 185]]
+  white:  [[250, 250, 250], [232, 232, 232]]
   red:    [[200, 30, 30], [150, 20, 25], [230, 60, 50]]
   orange: [[240, 130, 20], [210, 110, 30]]
   yellow: [[235, 210, 30], [200, 180, 40], [245, 230, 90]]

@@ -28,7 +28,8 @@ class Palette:
     names: tuple[str, ...]          # one per reference
     references_lab: np.ndarray       # (R, 3)
     lightness_weight: float
-    max_table_difference: float      # below this an object counts as transparent
+    table_share: tuple[float, float]  # transparent: the table's share a of I = a·B + b within this …
+    max_residual: float               # … with a misfit at most this
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> "Palette":
@@ -48,8 +49,9 @@ class Palette:
                     refs.append([float(c) for c in s])
             if not refs:
                 raise ProbeplanError(f"{where}: no colours")
+            t = data["transparent"]
             return cls(tuple(names), to_lab(np.asarray(refs)), float(data.get("lightness_weight", 0.5)),
-                       float(data["transparent"]["max_table_difference"]))
+                       (float(t["min_table_share"]), float(t["max_table_share"])), float(t["max_residual"]))
         except ProbeplanError:
             raise
         except (KeyError, TypeError, ValueError, yaml.YAMLError) as e:
@@ -67,9 +69,13 @@ class Palette:
         i = int(np.argmin(d))
         return self.names[i], float(d[i])
 
-    def classify(self, rgb, table_difference: float) -> str:
-        """Name an object's colour: ``transparent`` if it barely differs from the table, else the nearest reference."""
-        if table_difference < self.max_table_difference:
+    def is_transparent(self, blend: "Blend") -> bool:
+        lo, hi = self.table_share
+        return lo <= blend.table_share <= hi and blend.residual <= self.max_residual and blend.tint >= 0
+
+    def classify(self, rgb, blend: "Blend") -> str:
+        """Name an object's colour: ``transparent`` if the table shows through it, else the nearest reference."""
+        if self.is_transparent(blend):
             return TRANSPARENT
         return self.nearest(rgb)[0]
 
@@ -79,15 +85,45 @@ def default_palette() -> Palette:
     return Palette.load()
 
 
-def representative_colour(pixels: np.ndarray) -> np.ndarray:
-    """One sRGB colour for an object's pixels (N × 3 uint8): the median of its better-lit half.
+@dataclass(frozen=True)
+class Blend:
+    """How well an object's pixels I are the table pixels B behind them through a neutral tint: I ≈ a·B + b."""
 
-    Side walls and self-shadow darken part of an object; its top faces, lit from
-    above, show the colour the object is called by.
+    table_share: float   # a
+    tint: float          # b, 0–255
+    residual: float      # RMS misfit / RMS of I − B
+
+    def to_dict(self) -> dict:
+        return {"table_share": round(self.table_share, 4), "tint": round(self.tint, 2), "residual": round(self.residual, 4)}
+
+
+def table_blend(pixels: np.ndarray, table: np.ndarray) -> Blend:
+    I = np.asarray(pixels, float).reshape(-1, 3)
+    B = np.asarray(table, float).reshape(-1, 3)
+    if len(I) == 0:
+        return Blend(0.0, 0.0, 1.0)
+    X = np.column_stack([B.ravel(), np.ones(I.size)])
+    (a, b), *_ = np.linalg.lstsq(X, I.ravel(), rcond=None)
+    misfit = np.sqrt(np.mean((I.ravel() - X @ np.array([a, b])) ** 2))
+    change = np.sqrt(np.mean((I - B) ** 2))
+    return Blend(float(a), float(b), float(misfit / max(change, 1e-6)))
+
+
+def representative_colour(pixels: np.ndarray, table: np.ndarray, interior: np.ndarray) -> np.ndarray:
+    """One sRGB colour for an object's pixels (N × 3 uint8; ``table``: the empty table at them).
+
+    Away from its outline, the better-lit half: side walls and self-shadow darken
+    part of an object, and its top faces, lit from above, show the colour it is
+    called by. A thin thing has no inside; there its pixels least mixed with the
+    table at its edges are used.
     """
     px = np.asarray(pixels, float).reshape(-1, 3)
     if len(px) == 0:
         return np.zeros(3)
-    lum = px @ np.array([0.299, 0.587, 0.114])
-    keep = lum >= np.percentile(lum, 40)
-    return np.median(px[keep], axis=0)
+    interior = np.asarray(interior, bool).ravel()
+    if interior.sum() >= 20:
+        px = px[interior]
+        lum = px @ np.array([0.299, 0.587, 0.114])
+        return np.median(px[lum >= np.percentile(lum, 40)], axis=0)
+    change = np.linalg.norm(px - np.asarray(table, float).reshape(-1, 3), axis=1)
+    return np.median(px[change >= np.percentile(change, 50)], axis=0)

@@ -22,7 +22,7 @@ import numpy as np
 from ...lab.base import CameraModel, ProbeTarget, Views
 from ...model import Dimension, ProbeplanError
 from . import geometry as geo
-from .colors import Palette, default_palette, representative_colour
+from .colors import Blend, Palette, default_palette, representative_colour, table_blend
 from .naming import Footprint, Measurements, dimension_and_shape, measure_footprint
 from .segment import Difference, SegmentParams, components, difference, fill_holes_smaller_than
 
@@ -31,13 +31,17 @@ from .segment import Difference, SegmentParams, components, difference, fill_hol
 class PerceptionParams:
     segment: SegmentParams = SegmentParams()
     min_area: float = 0.5e-4          # m²: smaller regions of the top view are not objects
-    min_thickness_px: float = 3.0     # thinner regions are edges of shadows or of the table, not objects
+    min_thickness_px: float = 1.5     # thinner regions are edges of shadows or of the table, not objects
     max_glint_hole: float = 4e-4      # m²: holes up to this size in a top-view region are glints, not holes
     grid_res: float = 0.001           # m per cell of the footprint rasters
     h_max: float = 0.40               # m: the tallest object looked for
     flat_profile: float = 0.70        # share of the side profile at the top height: a flat top
-    tapered_profile: float = 0.68     # mean side profile (share of the height) at most this: tapering to a point
+    tapered_profile: float = 0.65     # mean side profile (share of the height) at most this …
+    tapered_flat: float = 0.30        # … and a flat share at most this: tapering to a point
+    max_profile_aspect: float = 2.5   # footprints longer than this × their width are not cones, pyramids or spheres
 
+
+_PROFILE_BIN = 0.002   # m: width of the side-profile bins
 
 Box = tuple[int, int, int, int]   # x0, y0, x1, y1 in pixels (x1, y1 exclusive)
 
@@ -59,7 +63,7 @@ class DetectedObject:
     orientation: float                # world angle of the footprint's long side, radians in [0, π)
     measurements: Measurements
     rgb: tuple[float, float, float]   # representative sRGB 0–255 of its top-view pixels
-    table_difference: float           # median |I − B| / 255 against the empty table (transparency)
+    blend: Blend                      # how far the table shows through it (transparency)
     top_mask: np.ndarray = field(repr=False, compare=False, default=None)
     side_mask: np.ndarray | None = field(repr=False, compare=False, default=None)
 
@@ -82,7 +86,7 @@ class DetectedObject:
             "shape": self.shape, "top_box": list(self.top_box), "side_box": list(self.side_box) if self.side_box else None,
             "position": [round(v, 4) for v in self.position], "extent": [round(v, 4) for v in self.extent],
             "height": round(self.height, 4), "orientation": round(self.orientation, 4),
-            "rgb": [round(v, 1) for v in self.rgb], "table_difference": round(self.table_difference, 4),
+            "rgb": [round(v, 1) for v in self.rgb], "blend": self.blend.to_dict(),
             "measurements": _rounded(self.measurements.to_dict()),
         }
 
@@ -108,10 +112,14 @@ class _Candidate:
     outline: np.ndarray = None         # world outline of the footprint (M × 2)
     convex: bool = True
     roi: geo.Roi = None                # side-view region its model can reach
+    levels: np.ndarray = None          # model heights tried, metres above the table
     cover: np.ndarray = None           # side: least level index covering each roi pixel
     h_upper: float = 0.0
     owned: np.ndarray = None           # side pixels (roi) that show it
+    others: np.ndarray = None          # side pixels (roi) that show other objects
     height: float = 0.0
+    flat_height: float = 0.0           # the best flat-topped fit (whatever the profile turns out to be)
+    flat_footprint: np.ndarray = None
     profile: str = "flat"
     flat_fraction: float = 1.0
     mean_profile: float = 1.0
@@ -163,22 +171,20 @@ def detect(views: Views, background: Views, params: PerceptionParams = Perceptio
     if not cands:
         return []
 
-    levels = geo.height_levels(params.h_max)
     for c in cands:
         c.depth = float(geo.camera_depth(side_cam, np.append(c.centroid_xy, tz))[0])
-    # Two passes: the first with the footprint as seen (walls included), the second with the footprint
-    # corrected for the height and profile the first pass found.
-    for _ in range(2):
+    # Two passes: the first shares side pixels out with models built from the footprints as seen
+    # from above (walls included), the second with the footprints and heights the first one fitted.
+    for fitted in (False, True):
         for c in cands:
-            _set_model(c, side_cam, tz, levels, params)
-        _share_side_pixels(cands, views.side, side_fg, levels)
+            _set_model(c, side_cam, tz, side_fg, params)
+        _share_side_pixels(cands, views.side, side_fg, side_cam, tz, fitted)
         for c in cands:
-            _measure_height(c, side_cam, tz, levels, params)
-            _correct_footprint(c, top_cam, tz)
+            _fit(c, top_cam, side_cam, tz, params)
 
     objects = []
     for c in cands:
-        objects.append(_describe(c, views, top_diff, side_cam, palette))
+        objects.append(_describe(c, views, background, palette))
     objects.sort(key=lambda o: (o.top_centre[0], o.top_centre[1]))
     for i, o in enumerate(objects, 1):
         o.index = i
@@ -205,44 +211,55 @@ def _candidate(mask: np.ndarray, cam: CameraModel, tz: float, params: Perception
     return _Candidate(mask, grid, base, base.copy())
 
 
-def _set_model(c: _Candidate, cam: CameraModel, tz: float, levels: np.ndarray, params: PerceptionParams) -> None:
+def _set_model(c: _Candidate, cam: CameraModel, tz: float, side_fg: np.ndarray, params: PerceptionParams) -> None:
+    """Model the object as its current footprint extruded upwards, up to the height the side view allows."""
     fp = c.footprint if c.footprint.any() else c.base
     area = fp.sum()
     cs, _ = cv2.findContours(fp.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     hull_area = cv2.contourArea(cv2.convexHull(np.vstack([x[:, 0] for x in cs])))
     c.convex = hull_area <= 0 or area / hull_area > 0.9
     c.outline = geo.footprint_outline(fp, c.grid, convex=c.convex)
-    c.roi = geo.silhouette_roi(cam, c.outline, tz, params.h_max)
-    c.cover = geo.cover_index(cam, c.outline, tz, levels, c.roi, convex=c.convex)
+    c.h_upper = _upper_height(c, cam, tz, side_fg, params.h_max)
+    c.levels = geo.height_levels(c.h_upper)
+    c.roi = geo.silhouette_roi(cam, c.outline, tz, c.h_upper)
+    c.cover = geo.cover_index(cam, c.outline, tz, c.levels, c.roi, convex=c.convex)
 
 
-def _upper_height(c: _Candidate, fg_roi: np.ndarray, levels: np.ndarray) -> float:
-    """The height where the side view stops showing anything above the model: an upper bound."""
-    n = len(levels)
-    all_k = np.bincount(c.cover.ravel(), minlength=n + 1)[:n]
-    fg_k = np.bincount(c.cover[fg_roi].ravel(), minlength=n + 1)[:n]
-    last = 0
-    for k in range(n):
-        if all_k[k] == 0:
-            continue
-        if fg_k[k] >= max(1, 0.05 * all_k[k]):
-            last = k
-        elif levels[k] - levels[last] > 0.006:
-            break
-    return float(levels[min(last + 2, n - 1)])
+def _upper_height(c: _Candidate, cam: CameraModel, tz: float, side_fg: np.ndarray, h_max: float) -> float:
+    """An upper bound of the height: where raising the model stops finding anything in the side view.
+
+    The model is raised in centimetre steps; each step adds a band of pixels above it, and once
+    two bands in a row are (nearly) empty, nothing of the object can be that high. Objects
+    behind it can keep the bands full, so this bounds the height from above, no more.
+    """
+    roi = geo.silhouette_roi(cam, c.outline, tz, h_max)
+    fg = roi.crop(side_fg)
+    prev = geo.prism_silhouette(cam, c.outline, tz, 0.0, roi, convex=c.convex)
+    last, empty = 0.0, 0
+    for h in np.arange(0.004, h_max + 1e-9, 0.01):
+        sil = geo.prism_silhouette(cam, c.outline, tz, float(h), roi, convex=c.convex)
+        band = sil & ~prev
+        n = band.sum()
+        if n and (band & fg).sum() >= max(1, 0.05 * n):
+            last, empty = float(h), 0
+        elif n:
+            empty += 1
+            if empty >= 2:
+                break
+        prev = sil
+    return min(h_max, last + 0.012)
 
 
-def _share_side_pixels(cands: list[_Candidate], side_img: np.ndarray, side_fg: np.ndarray, levels: np.ndarray) -> None:
-    """Decide which side pixels show which object (a watershed from each object's visible base)."""
+def _seeds(cands: list[_Candidate], side_fg: np.ndarray) -> np.ndarray:
+    """Watershed markers from each object's base as the side camera sees it, where no nearer object may hide it."""
     H, W = side_fg.shape
     full_cover = []
     for c in cands:
-        fg_roi = c.roi.crop(side_fg)
-        c.h_upper = _upper_height(c, fg_roi, levels)
-        k_up = int(np.searchsorted(levels, c.h_upper, side="right"))
-        full_cover.append((c.roi.paste((H, W), c.cover == 0), c.roi.paste((H, W), c.cover < k_up)))
+        full_cover.append((c.roi.paste((H, W), c.cover == 0), c.roi.paste((H, W), c.cover < len(c.levels))))
     order = np.argsort([c.depth for c in cands])   # nearest the side camera first
     erode = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (3, 3))
+    markers = np.zeros((H, W), np.int32)
+    claimed = np.zeros((H, W), np.int32)
     seeds = []
     for rank, i in enumerate(order):
         base_i, reach_i = full_cover[i]
@@ -255,14 +272,47 @@ def _share_side_pixels(cands: list[_Candidate], side_img: np.ndarray, side_fg: n
         if s.sum() < 4:
             s = side_fg & base_i
         eroded = cv2.erode(s.astype(np.uint8), erode).astype(bool)
-        seeds.append((i, eroded if eroded.sum() >= 4 else s))
-    markers = np.zeros((H, W), np.int32)
-    markers[~cv2.dilate(side_fg.astype(np.uint8), erode).astype(bool)] = 1
-    claimed = np.zeros((H, W), np.int32)
-    for i, s in seeds:
+        s = eroded if eroded.sum() >= 4 else s
+        seeds.append((i, s))
         claimed += s
     for i, s in seeds:
         markers[s & (claimed == 1)] = 2 + i
+    return markers
+
+
+def _painted(cands: list[_Candidate], side_fg: np.ndarray, cam: CameraModel, tz: float) -> np.ndarray:
+    """Markers from the fitted objects drawn far to near, so that nearer objects hide those behind them."""
+    H, W = side_fg.shape
+    markers = np.zeros((H, W), np.int32)
+    for i in np.argsort([-c.depth for c in cands]):
+        c = cands[i]
+        # The flat-topped fit, whatever the profile: it covers a cone or a sphere too, and claiming a little
+        # of the space beside a nearer object's top only hides pixels of the farther one, which its own fit
+        # then leaves out of account.
+        outline = geo.footprint_outline(c.flat_footprint, c.grid, convex=c.convex)
+        if len(outline) < 3:
+            continue
+        sil = geo.prism_silhouette(cam, outline, tz, c.flat_height, c.roi, convex=c.convex)
+        region = c.roi.crop(markers)
+        region[sil & c.roi.crop(side_fg)] = 2 + int(i)
+    return markers
+
+
+def _share_side_pixels(cands: list[_Candidate], side_img: np.ndarray, side_fg: np.ndarray,
+                       cam: CameraModel, tz: float, fitted: bool) -> None:
+    """Decide which side pixels show which object.
+
+    First from each object's visible base, by a watershed over the image; once the objects are
+    fitted, by drawing the fitted objects in depth order (the watershed then only fills in what no
+    fitted object covers).
+    """
+    H, W = side_fg.shape
+    erode = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (3, 3))
+    markers = _seeds(cands, side_fg)
+    if fitted:
+        painted = _painted(cands, side_fg, cam, tz)
+        markers = np.where(painted > 0, painted, markers)
+    markers[~cv2.dilate(side_fg.astype(np.uint8), erode).astype(bool)] = 1
     cv2.watershed(np.ascontiguousarray(side_img[:, :, ::-1]), markers)
     # Watershed lines (-1) and background-won pixels inside the mask go to the neighbouring object.
     lab = np.where(side_fg & (markers >= 2), markers, 0).astype(np.int32)
@@ -273,68 +323,116 @@ def _share_side_pixels(cands: list[_Candidate], side_img: np.ndarray, side_fg: n
         grown = cv2.dilate(lab.astype(np.float32), erode).astype(np.int32)
         lab[missing] = grown[missing]
     for i, c in enumerate(cands):
-        c.owned = c.roi.crop(lab == 2 + i) & (c.cover < len(levels))
+        region = c.roi.crop(lab)
+        c.owned = (region == 2 + i) & (c.cover < len(c.levels))
+        c.others = (region >= 2) & (region != 2 + i)
 
 
-def _measure_height(c: _Candidate, cam: CameraModel, tz: float, levels: np.ndarray, params: PerceptionParams) -> None:
-    idx = c.cover[c.owned]
-    if idx.size == 0:
+def _walls_removed(c: _Candidate, cam: CameraModel, tz: float, h: float) -> np.ndarray:
+    """The footprint of a flat-topped object of height ``h``: table points seen from above at foot and top.
+
+    Off the top camera's axis a tall object shows its walls too; those points are seen at the
+    table but not at the height of the top face.
+    """
+    if h < 0.003:
+        return c.base
+    fp = c.base & c.grid.rectify(c.top_mask, cam, tz + h)
+    return fp if fp.sum() >= 0.25 * c.base.sum() else c.base
+
+
+def _prism_fit(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float) -> tuple[float, np.ndarray]:
+    """The height (and footprint) whose extruded footprint best matches the pixels the object owns in the side view.
+
+    Pixels other objects own are left out of the comparison: they may hide part of this one.
+    """
+    own = c.owned
+    free = ~c.others
+
+    def score(h: float) -> tuple[float, np.ndarray]:
+        fp = _walls_removed(c, top_cam, tz, h)
+        outline = geo.footprint_outline(fp, c.grid, convex=c.convex)
+        if len(outline) < 3:
+            return -1.0, fp
+        sil = geo.prism_silhouette(side_cam, outline, tz, h, c.roi, convex=c.convex) & free
+        union = (sil | own).sum()
+        return (float((sil & own).sum()) / union if union else 0.0), fp
+
+    top = max(c.h_upper, 0.004)
+    results = {round(float(h), 4): score(float(h)) for h in np.arange(0.0, top + 0.005, 0.004)}
+    best_h = max(results, key=lambda h: results[h][0])
+    for h in np.arange(max(0.0, best_h - 0.004), best_h + 0.0045, 0.001):
+        results.setdefault(round(float(h), 4), score(float(h)))
+    # Where the side view barely tells heights apart (a thin thing lying along the line of sight),
+    # take the lowest height that explains it about as well as the best one.
+    best = max(s for s, _ in results.values())
+    h = min(h for h, (s, _) in results.items() if s >= best - 0.02 * max(best, 1e-6))
+    return h, results[h][1]
+
+
+def _fit(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float, params: PerceptionParams) -> None:
+    """Height, side profile and footprint of one object from the pixels it owns in the side view."""
+    if not c.owned.any():
         c.height, c.profile, c.flat_fraction, c.mean_profile = 0.0, "flat", 1.0, 1.0
+        c.footprint = c.flat_footprint = c.base
         return
-    h_vals = np.sort(levels[idx])[::-1]
-    h = float(h_vals[min(max(2, int(0.003 * len(h_vals))), len(h_vals) - 1)])
-    # Side profile: in each image column, the highest model level the object reaches there.
-    col_top = np.full(c.owned.shape[1], -1.0)
-    hv = np.where(c.owned, levels[np.minimum(c.cover, len(levels) - 1)], -1.0)
-    col_top = hv.max(axis=0)
+    h_flat, fp_flat = _prism_fit(c, top_cam, side_cam, tz)
+    c.flat_height, c.flat_footprint = h_flat, fp_flat
+    c.footprint, c.height, c.profile, c.flat_fraction, c.mean_profile = fp_flat, h_flat, "flat", 1.0, 1.0
+    (_, _), (w, l), _ = cv2.minAreaRect(np.column_stack(np.nonzero(fp_flat)).astype(np.float32))
+    if h_flat < 0.015 or max(w, l) > params.max_profile_aspect * max(min(w, l), 1.0):
+        return   # too low for a profile to mean anything, or too long and thin to have a point or a crown
+    # Side profile: along the object's width as the side camera sees it, the least height of the fitted
+    # prism that reaches the object's highest pixel. A prism reaches its full height all across, a cone
+    # only in the middle, a sphere in a rounded arc.
+    outline = geo.footprint_outline(fp_flat, c.grid, convex=c.convex)
+    lv = c.levels
+    cover = geo.cover_index(side_cam, outline, tz, lv, c.roi, convex=c.convex)
+    inside = c.owned & (cover < len(lv))
+    if inside.sum() < 20:
+        return
+    lateral = geo.lateral_coordinate(side_cam, c.roi, c.centroid_xy)
+    lo = float(lateral[inside].min())
+    bins = np.floor((lateral - lo) / _PROFILE_BIN).astype(int)
+    level = lv[np.minimum(cover, len(lv) - 1)]
+    n_bins = int(bins[inside].max()) + 1
+    col_top = np.full(n_bins, -1.0)
+    np.maximum.at(col_top, bins[inside], level[inside])
+    # Where another object hides the top of the fitted prism, the profile cannot be seen: skip those bins.
+    tol = max(0.08, 0.004 / max(h_flat, 1e-3))
+    hidden = c.others & (cover < len(lv)) & (level >= (1 - tol) * h_flat) & (level <= h_flat + 1e-9)
+    hb = bins[hidden]
+    hb = hb[(hb >= 0) & (hb < n_bins)]
+    col_top[hb] = -1.0
     cols = col_top[col_top >= 0]
-    if h < 0.015 or len(cols) < 5:
-        c.height, c.profile, c.flat_fraction, c.mean_profile = h, "flat", 1.0, 1.0
+    if len(cols) < 5:
         return
-    p = cols / h
-    tol = max(0.08, 0.004 / h)
+    h_ref = max(float(np.sort(cols)[::-1][min(1, len(cols) - 1)]), 1e-3)   # the second-highest: one stray is ignored
+    p = cols / h_ref
     c.flat_fraction = float(np.mean(p >= 1 - tol))
     c.mean_profile = float(np.mean(np.minimum(p, 1.0)))
     if c.flat_fraction >= params.flat_profile:
-        c.profile = "flat"
-    elif c.mean_profile <= params.tapered_profile:
-        c.profile = "tapered"
-    else:
-        c.profile = "rounded"
-    if c.profile == "flat":
-        c.height = h
         return
-    # A point or a crown: measure where the rays pass the object's vertical axis.
-    z = geo.ray_height_at_axis(cam, c.roi, c.centroid_xy, tz)[c.owned]
-    z = np.sort(z)[::-1]
-    c.height = float(max(h, z[min(max(2, int(0.003 * len(z))), len(z) - 1)]))
-
-
-def _correct_footprint(c: _Candidate, cam: CameraModel, tz: float) -> None:
-    """Remove the walls a tall object shows the top camera: keep table points seen at foot and top."""
-    if c.height < 0.004:
-        c.footprint = c.base.copy()
-        return
-    if c.profile == "flat":
-        top = c.grid.rectify(c.top_mask, cam, tz + c.height)
-        fp = c.base & top
-    elif c.profile == "rounded":
-        fp = c.grid.rectify(c.top_mask, cam, tz + c.height / 2)
+    tapered = c.mean_profile <= params.tapered_profile and c.flat_fraction <= params.tapered_flat
+    c.profile = "tapered" if tapered else "rounded"
+    # A point or a crown: its height is where the rays through its highest pixels pass its vertical axis.
+    z = np.sort(geo.ray_height_at_axis(side_cam, c.roi, c.centroid_xy, tz)[c.owned])[::-1]
+    c.height = float(max(h_flat, z[min(max(2, int(0.003 * len(z))), len(z) - 1)]))
+    if c.profile == "rounded":
+        mid = c.grid.rectify(c.top_mask, top_cam, tz + c.height / 2)
+        c.footprint = mid if mid.sum() >= 0.25 * c.base.sum() else c.base
     else:
-        fp = c.base.copy()
-    c.footprint = fp if fp.sum() >= 0.3 * c.base.sum() else c.base.copy()
+        c.footprint = c.base
 
 
-def _describe(c: _Candidate, views: Views, top_diff: Difference, side_cam: CameraModel, palette: Palette) -> DetectedObject:
+def _describe(c: _Candidate, views: Views, background: Views, palette: Palette) -> DetectedObject:
     fp: Footprint = measure_footprint(c.footprint, c.grid.res, (c.grid.x0, c.grid.y0))
     m = Measurements(fp, c.height, c.profile, c.flat_fraction, c.mean_profile)
     dim, shape = dimension_and_shape(m)
     inner = cv2.erode(c.top_mask.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
-    if inner.sum() < 10:
-        inner = c.top_mask
-    rgb = representative_colour(views.top[inner])
-    table_diff = float(np.median(top_diff.delta[inner]))
-    colour = palette.classify(rgb, table_diff)
+    rgb = representative_colour(views.top[c.top_mask], background.top[c.top_mask], inner[c.top_mask])
+    blend = table_blend(views.top[inner if inner.sum() >= 20 else c.top_mask],
+                        background.top[inner if inner.sum() >= 20 else c.top_mask])
+    colour = palette.classify(rgb, blend)
     ys, xs = np.nonzero(c.top_mask)
     top_box = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
     side_mask = c.roi.paste(views.side.shape[:2], c.owned) if c.owned is not None and c.owned.any() else None
@@ -350,5 +448,5 @@ def _describe(c: _Candidate, views: Views, top_diff: Difference, side_cam: Camer
         index=0, name=name, color=colour, dimension=dim, shape=shape, top_box=top_box, side_box=side_box,
         position=(float(fp.centroid[0]), float(fp.centroid[1])), extent=(extent[0], extent[1]),
         height=float(c.height), orientation=fp.orientation, measurements=m,
-        rgb=tuple(float(v) for v in rgb), table_difference=table_diff, top_mask=c.top_mask, side_mask=side_mask,
+        rgb=tuple(float(v) for v in rgb), blend=blend, top_mask=c.top_mask, side_mask=side_mask,
     )

@@ -104,7 +104,8 @@ def footprint_outline(mask: np.ndarray, grid: PlaneGrid, *, convex: bool) -> np.
     if convex:
         pts = cv2.convexHull(pts.astype(np.int32))[:, 0]
     else:
-        pts = cv2.approxPolyDP(pts.astype(np.int32), 1.0, True)[:, 0]
+        # A few millimetres of tolerance: enough for the side camera, and far fewer walls to draw.
+        pts = cv2.approxPolyDP(pts.astype(np.int32), max(1.0, 0.003 / grid.res), True)[:, 0]
     return grid.world(pts)
 
 
@@ -138,36 +139,44 @@ def silhouette_roi(cam: CameraModel, outline: np.ndarray, table_z: float, h_max:
     return Roi(max(int(x0), 0), max(int(y0), 0), min(int(x1), cam.width), min(int(y1), cam.height))
 
 
-def _fill_prism(canvas: np.ndarray, cam: CameraModel, outline: np.ndarray, table_z: float, h: float,
-                offset: np.ndarray, value, convex: bool) -> None:
-    lo = cam.project(np.column_stack([outline, np.full(len(outline), table_z)])) - offset - PIXEL_CENTRE
-    hi = cam.project(np.column_stack([outline, np.full(len(outline), table_z + h)])) - offset - PIXEL_CENTRE
+def _project_levels(cam: CameraModel, outline: np.ndarray, table_z: float, heights: np.ndarray,
+                    offset: np.ndarray) -> np.ndarray:
+    """The outline drawn at each height (L × M × 2, OpenCV pixel coordinates relative to ``offset``)."""
+    L, M = len(heights), len(outline)
+    pts = np.empty((L, M, 3))
+    pts[:, :, :2] = outline[None, :, :]
+    pts[:, :, 2] = table_z + np.asarray(heights, float)[:, None]
+    return cam.project(pts.reshape(-1, 3)).reshape(L, M, 2) - offset - PIXEL_CENTRE
+
+
+def _fill(canvas: np.ndarray, lo: np.ndarray, hi: np.ndarray, value, convex: bool) -> None:
+    """Fill the solid swept between the outline drawn at the table (``lo``) and at a height (``hi``)."""
     s = 16.0  # fixed-point subpixel precision for OpenCV drawing
     if convex:
         pts = cv2.convexHull(np.round(np.vstack([lo, hi]) * s).astype(np.int32))
         cv2.fillConvexPoly(canvas, pts, value, shift=4)
         return
-    cv2.fillPoly(canvas, [np.round(lo * s).astype(np.int32), np.round(hi * s).astype(np.int32)], value, shift=4)
-    n = len(outline)
-    for i in range(n):
-        j = (i + 1) % n
-        quad = np.round(np.array([lo[i], lo[j], hi[j], hi[i]]) * s).astype(np.int32)
-        cv2.fillConvexPoly(canvas, quad, value, shift=4)
+    a = np.round(lo * s).astype(np.int32)
+    b = np.round(hi * s).astype(np.int32)
+    cv2.fillPoly(canvas, [a, b], value, shift=4)
+    quads = np.stack([a, np.roll(a, -1, 0), np.roll(b, -1, 0), b], axis=1)
+    for q in quads:
+        cv2.fillConvexPoly(canvas, q, value, shift=4)
 
 
 def prism_silhouette(cam: CameraModel, outline: np.ndarray, table_z: float, h: float, roi: Roi,
                      convex: bool = True) -> np.ndarray:
     """Mask (in ``roi``) of the footprint ``outline`` extruded from the table to height ``h``."""
     canvas = np.zeros(roi.shape, np.uint8)
-    _fill_prism(canvas, cam, outline, table_z, h, np.array([roi.x0, roi.y0], float), 1, convex)
+    proj = _project_levels(cam, outline, table_z, np.array([0.0, h]), np.array([roi.x0, roi.y0], float))
+    _fill(canvas, proj[0], proj[1], 1, convex)
     return canvas.astype(bool)
 
 
-def height_levels(h_max: float) -> np.ndarray:
-    """Heights tried by :func:`cover_index`: millimetre steps for thin things, coarser above."""
+def height_levels(h_max: float, coarse: float = 0.002) -> np.ndarray:
+    """Heights tried by :func:`cover_index`: millimetre steps for thin things, ``coarse`` steps above."""
     fine = np.arange(0.0, 0.012, 0.001)
-    coarse = np.arange(0.012, h_max + 1e-9, 0.002)
-    return np.concatenate([fine, coarse])
+    return np.concatenate([fine, np.arange(0.012, h_max + 1e-9, coarse)])
 
 
 def cover_index(cam: CameraModel, outline: np.ndarray, table_z: float, levels: np.ndarray, roi: Roi,
@@ -177,9 +186,9 @@ def cover_index(cam: CameraModel, outline: np.ndarray, table_z: float, levels: n
     Pixels no level covers get ``len(levels)``; ``levels[i]`` are heights above the table.
     """
     idx = np.full(roi.shape, len(levels), np.int32)
-    off = np.array([roi.x0, roi.y0], float)
+    proj = _project_levels(cam, outline, table_z, np.concatenate([[0.0], levels]), np.array([roi.x0, roi.y0], float))
     for i in range(len(levels) - 1, -1, -1):   # lower levels overwrite higher ones: the least covering level stays
-        _fill_prism(idx, cam, outline, table_z, float(levels[i]), off, int(i), convex)
+        _fill(idx, proj[0], proj[i + 1], int(i), convex)
     return idx
 
 
@@ -198,3 +207,25 @@ def ray_height_at_axis(cam: CameraModel, roi: Roi, axis_xy: np.ndarray, table_z:
     s = ((np.asarray(axis_xy, float) - c[:2]) @ dxy.T) / np.maximum((dxy * dxy).sum(1), 1e-12)
     z = c[2] + s * rays[:, 2] - table_z
     return z.reshape(roi.shape)
+
+
+def lateral_coordinate(cam: CameraModel, roi: Roi, axis_xy: np.ndarray) -> np.ndarray:
+    """Sideways world position (metres) of each roi pixel, on the vertical plane through ``axis_xy`` facing the camera.
+
+    World verticals stay vertical in this coordinate even where perspective tilts them in
+    the image, so grouping pixels by it groups them by the vertical line they lie on.
+    """
+    ys, xs = np.mgrid[roi.y0:roi.y1, roi.x0:roi.x1]
+    uv = np.column_stack([xs.ravel() + 0.5, ys.ravel() + 0.5])
+    T = np.asarray(cam.world_to_camera, float)
+    R, t = T[:3, :3], T[:3, 3]
+    rays = np.linalg.solve(np.asarray(cam.K, float), np.column_stack([uv, np.ones(len(uv))]).T).T @ R
+    c = -R.T @ t
+    axis = np.append(np.asarray(axis_xy, float), 0.0)
+    n = axis - c
+    n[2] = 0.0
+    n /= max(np.linalg.norm(n), 1e-12)
+    e = np.array([-n[1], n[0], 0.0])
+    s = (n @ (axis - c)) / np.where(np.abs(rays @ n) < 1e-12, 1e-12, rays @ n)
+    pts = c + s[:, None] * rays
+    return ((pts - axis) @ e).reshape(roi.shape)

@@ -29,11 +29,12 @@ ELONGATION = 5.0        # 1D: length ≥ this × max(width, height)
 FLATNESS = 0.12         # 2D: height ≤ this × width …
 FLAT_ABS = 0.004        # … or height ≤ this many metres
 HOLE_FRACTION = 0.04    # a hole larger than this share of the outline's area is a real hole (a loop)
-ROUND_DEVIATION = 0.06  # round: radii spread (5th–95th percentile) / median radius below this …
+ROUND_DEVIATION = 0.033 # round: RMS distance of the outline from its best circle / radius below this …
 ROUND_AXES = 0.85       # … and the fitted ellipse's minor/major axis ratio above this
 RECT_FILL = 0.88        # rectangle: fills at least this share of its minimum-area rectangle
 TRIANGLE_FILL = 0.88    # triangle: fills at least this share of its minimum enclosing triangle
 CUBE_RATIO = 1.2        # cube: longest / shortest of its three extents at most this
+SPHERE_RATIO = (0.7, 1.3)  # sphere: height / diameter in this range
 
 
 @dataclass(frozen=True)
@@ -47,7 +48,7 @@ class Footprint:
     thickness: float         # diameter of the largest disc that fits inside: the width of a thin thing
     path_length: float       # area / thickness: the length of a thin thing, even when curved
     hole_fraction: float
-    radial_deviation: float
+    radial_deviation: float  # RMS distance of the outline from its least-squares circle, / radius
     axis_ratio: float
     rect_fill: float
     triangle_fill: float
@@ -91,8 +92,7 @@ def measure_footprint(mask: np.ndarray, res: float, origin: tuple[float, float])
     pts = outer[:, 0].astype(float)
     mom = cv2.moments(outer)
     c = np.array([mom["m10"] / mom["m00"], mom["m01"] / mom["m00"]]) if mom["m00"] > 0 else pts.mean(0)
-    radii = np.linalg.norm(pts - c, axis=1)
-    radial_dev = float((np.percentile(radii, 95) - np.percentile(radii, 5)) / max(np.median(radii), 1e-9))
+    radial_dev = _circle_rms(pts)
     if len(outer) >= 5:
         (_, _), (ea, eb), _ = cv2.fitEllipse(outer)
         axis_ratio = float(min(ea, eb) / max(ea, eb, 1e-9))
@@ -118,6 +118,16 @@ def measure_footprint(mask: np.ndarray, res: float, origin: tuple[float, float])
         rect_fill=float(rect_fill), triangle_fill=float(triangle_fill), vertices=int(len(poly)),
         solidity=float(outer_area / hull_area), centroid=(x0 + c[0] * res, y0 + c[1] * res),
     )
+
+
+def _circle_rms(pts: np.ndarray) -> float:
+    """RMS distance of points from their least-squares circle, as a share of its radius (a hexagon: 0.043)."""
+    A = np.column_stack([2 * pts, np.ones(len(pts))])
+    sol, *_ = np.linalg.lstsq(A, (pts ** 2).sum(1), rcond=None)
+    centre = sol[:2]
+    r = float(np.sqrt(max(sol[2] + centre @ centre, 1e-12)))
+    res = np.linalg.norm(pts - centre, axis=1) - r
+    return float(np.sqrt(np.mean(res ** 2)) / r)
 
 
 @dataclass(frozen=True)
@@ -155,7 +165,10 @@ def shape_of(m: Measurements, dim: Dimension) -> str:
     if m.profile == "tapered":
         return "cone" if outline == "round" else "pyramid"
     if m.profile == "rounded":
-        return "sphere" if outline == "round" else "polyhedron"
+        if outline != "round":
+            return "polyhedron"
+        # A sphere is about as tall as it is wide; a round thing with a domed top otherwise is a cylinder.
+        return "sphere" if SPHERE_RATIO[0] <= m.height / max(m.footprint.length, 1e-6) <= SPHERE_RATIO[1] else "cylinder"
     if outline == "round":
         return "cylinder"
     if outline == "rectangle":
