@@ -35,6 +35,8 @@ from . import plan as _plan  # noqa: E402,F401
 from . import kb as _kb  # noqa: E402,F401
 from . import lab as _lab  # noqa: E402,F401
 from . import run as _run  # noqa: E402,F401
+from . import vision as _vision  # noqa: E402,F401
+from . import calibrate as _calibrate  # noqa: E402,F401
 
 
 def main() -> None:

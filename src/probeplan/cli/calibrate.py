@@ -1,0 +1,97 @@
+"""Commands: ``probeplan calibrate …``, fitting the offline stages to the lab.
+
+``probeplan calibrate probing`` probes the paper's 14 objects over several
+seeds, records the measured features and chooses the measured prober's two
+thresholds (see :mod:`probeplan.reasoner.probing.calibration`).
+"""
+
+from __future__ import annotations
+
+import shlex
+import sys
+import time
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from . import app
+from .bench import parse_int_list
+from .common import console, dumps, emit
+
+calibrate_app = typer.Typer(help="Fit the offline stages' thresholds to the lab.", no_args_is_help=True)
+app.add_typer(calibrate_app, name="calibrate")
+
+
+@calibrate_app.command("probing")
+def probing_cmd(
+    out: Path = typer.Option(..., "--out", "-o", metavar="DIR",
+                             help="Directory for thresholds.yaml, features.csv and calibration.json."),
+    seeds: str = typer.Option("1-10", "--seeds", metavar="LIST", help="Scene seeds, e.g. 1-10 or 1,4,9."),
+    workers: int = typer.Option(1, "--workers", "-w", min=1, help="Parallel probes (each its own process)."),
+    install: bool = typer.Option(False, "--install",
+                                 help="Also replace the thresholds bundled with the package by the new ones."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+) -> None:
+    """Probe the paper's 14 objects on each seed and choose the measured prober's thresholds."""
+    from importlib import resources
+
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from ..dataset import paper_objects
+    from ..reasoner.probing import calibration as cal
+    from ..reasoner.probing.measured import THRESHOLDS_FILE
+
+    seed_list = list(parse_int_list(seeds, "seeds", 0, 10**9))
+    if not seed_list:
+        from ..model import ProbeplanError
+
+        raise ProbeplanError("--seeds: give at least one seed, e.g. 1-10")
+    command = "probeplan " + shlex.join(sys.argv[1:])
+    total = len(seed_list) * len(paper_objects())
+    t0 = time.perf_counter()
+    with Progress(TextColumn("calibrating"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.description}"),
+                  TimeElapsedColumn(), console=console, disable=quiet, transient=True) as bar:
+        task = bar.add_task("", total=total)
+
+        def done(s: cal.Sample) -> None:
+            bar.update(task, advance=1, description=f"object {s.index} seed {s.seed}")
+
+        samples = cal.collect(seed_list, workers=workers, on_done=done)
+    thresholds, splits = cal.fit(samples)
+    acc = cal.accuracy(samples, thresholds)
+
+    out.mkdir(parents=True, exist_ok=True)
+    text = cal.thresholds_text(thresholds, splits, command, seed_list)
+    (out / THRESHOLDS_FILE).write_text(text)
+    cal.write_features_csv(samples, out / "features.csv")
+    installed = None
+    if install:
+        installed = Path(str(resources.files("probeplan.reasoner.probing").joinpath(THRESHOLDS_FILE)))
+        installed.write_text(text)
+    result = {
+        "command": command,
+        "seeds": seed_list,
+        "objects": [o.index for o in paper_objects()],
+        "probes": len(samples),
+        "thresholds": {"change_during": round(thresholds.change, 4), "residual": round(thresholds.residual, 4)},
+        "fit": {k: v.to_dict() for k, v in splits.items()},
+        "training_accuracy": acc,
+        "files": {"thresholds": str(out / THRESHOLDS_FILE), "features": str(out / "features.csv"),
+                  "report": str(out / "calibration.json"), "installed": str(installed) if installed else None},
+        "wall_time_s": round(time.perf_counter() - t0, 1),
+    }
+    (out / "calibration.json").write_text(dumps(result) + "\n")
+
+    def human(r: dict) -> None:
+        console.print(f"calibrated on {r['probes']} probes of objects 1–14 (seeds {seeds}) "
+                      f"in {r['wall_time_s']} s", soft_wrap=True)
+        for key, f in r["fit"].items():
+            console.print(f"  {key}: threshold {f['threshold']}  ({f['below']} ≤ {f['lower_class_max']}, "
+                          f"{f['above']} ≥ {f['upper_class_min']}, margin {f['margin']}, {f['errors']} errors)",
+                          soft_wrap=True)
+        console.print(f"  accuracy on these probes: {r['training_accuracy']['accuracy_pct']} %", soft_wrap=True)
+        console.print(f"  wrote {r['files']['thresholds']}" + (f" and {installed}" if installed else ""), soft_wrap=True)
+
+    emit(result, as_json, human)

@@ -1,0 +1,364 @@
+"""What the robot observed in one probe, as numbers: silhouettes in the captures and its own sensing.
+
+Everything here is computed from a :class:`~probeplan.lab.base.ProbeRecord` alone:
+the before / during / after captures of the top and side cameras, the images of
+the probing station without the object, the cameras' calibration and the
+robot's sensing. Nothing reads an object's specification, label or identity.
+
+The decision tree needs two numbers, each a measure of the object's shape that
+the action of its dimension is designed to change, compared across the captures:
+
+- 1D (bend): the aspect ratio of the rod's top-view silhouette (square root of
+  the ratio of its second moments). A straight rod is a thin line, whatever its
+  pose and even with its ends hidden by the grippers; bent into an arc it is not.
+  Changes are differences of that ratio.
+- 2D (fold): the sheet's footprint area in the top view, in m² from the
+  calibrated camera. Folding one half onto the other halves it; lying flat
+  again the sheet has its full area wherever it slid to. Changes are fractions
+  of the area before.
+- 3D (push): the object's height. While the pad presses, it hides the pressed
+  top from both cameras, so the change *during* is what the robot felt: how
+  far the surface gave way after contact, as a fraction of the contact height.
+  *After* recovery the pad is gone and the change is the loss of height in the
+  side view, converted to metres at the object's place on the table.
+
+``change_during`` is how much the action changed the measure while it acted
+(about 0 for a rigid object), ``change_after`` how much of the change was still
+there after the robot let go, and ``residual`` their ratio: the part of the
+deformation the object kept (about 0 when it recovered, about 1 when it did not).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from ...lab.base import PHASES, VIEWS, ProbeRecord
+from ...model import Dimension, ProbeAction, ProbeplanError
+
+#: The action the robot performs for each dimension; the record must show that action.
+ACTION_FOR = {d: ProbeAction.for_dimension(d) for d in Dimension}
+
+
+@dataclass(frozen=True)
+class SilhouetteParams:
+    """How object pixels are told apart from the table, the end effectors and their shadows."""
+
+    #: Chromaticity distance from the table above which a pixel is not table (table colour is far from
+    #: every object's, and a shadow or a brighter patch of table keeps its chromaticity).
+    chroma: float = 0.055
+    #: Brightness relative to the empty station below which a pixel is darker than any shadow (black objects).
+    darker: float = 0.30
+    #: Plain colour distance from the empty station (0–1) below which a pixel is unchanged.
+    unchanged: float = 0.035
+    #: End-effector colour: hue band (degrees), minimum saturation and value. The robot's own paint is cyan,
+    #: a colour no object of the library has; edge pixels are caught by growing the mask.
+    ee_hue: tuple[float, float] = (168.0, 205.0)
+    ee_saturation: float = 0.35
+    ee_value: float = 0.10
+    ee_grow_px: int = 3
+    #: Connected pieces smaller than this are noise (antialiased edges, specks), not object.
+    min_piece_px: int = 12
+    #: … and so are pieces smaller than this fraction of the largest piece.
+    min_piece_fraction: float = 0.05
+    #: An object must cover at least this many pixels in the before capture of a view to be measured.
+    min_object_px: int = 40
+
+
+PARAMS = SilhouetteParams()
+
+
+@dataclass
+class Silhouette:
+    """The object's pixels in one capture of one view, and simple size measures of them."""
+
+    mask: np.ndarray
+    area_px: int
+    top_row: int
+    bottom_row: int
+    centroid: tuple[float, float]          # (u, v)
+    principal_extent_px: float             # length along the principal axis
+    elongation: float                      # sqrt(minor / major second moment)
+
+    @property
+    def height_px(self) -> int:
+        return self.bottom_row - self.top_row + 1 if self.area_px else 0
+
+
+# --------------------------------------------------------------------------- pixels
+
+
+def _check_image(img: object, what: str, shape: tuple[int, ...] | None = None) -> np.ndarray:
+    if not isinstance(img, np.ndarray):
+        raise ProbeplanError(f"probe record: {what} is not an image (got {type(img).__name__})")
+    if img.dtype != np.uint8 or img.ndim != 3 or img.shape[2] != 3 or img.shape[0] < 16 or img.shape[1] < 16:
+        raise ProbeplanError(f"probe record: {what} must be an H × W × 3 uint8 image, got {img.dtype} {img.shape}")
+    if shape is not None and img.shape != shape:
+        raise ProbeplanError(f"probe record: {what} is {img.shape[1]}×{img.shape[0]} but the empty-station "
+                             f"image is {shape[1]}×{shape[0]}")
+    if int(img.max()) - int(img.min()) < 8:
+        raise ProbeplanError(f"probe record: {what} is blank (a single flat colour); the camera saw nothing")
+    return img
+
+
+def end_effector_mask(img: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
+    """Pixels showing the robot's own cyan end effectors and arms, grown to cover their blended edges."""
+    hsv = cv2.cvtColor(img, cv2.COLOR_RGB2HSV)          # OpenCV hue is in [0, 180)
+    h = hsv[..., 0].astype(np.float32) * 2.0
+    s = hsv[..., 1].astype(np.float32) / 255.0
+    v = hsv[..., 2].astype(np.float32) / 255.0
+    m = (h >= p.ee_hue[0]) & (h <= p.ee_hue[1]) & (s >= p.ee_saturation) & (v >= p.ee_value)
+    if p.ee_grow_px > 0:
+        k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * p.ee_grow_px + 1, 2 * p.ee_grow_px + 1))
+        m = cv2.dilate(m.astype(np.uint8), k) > 0
+    return m
+
+
+def _chromaticity(img: np.ndarray) -> np.ndarray:
+    f = img.astype(np.float32) + 4.0
+    return f / f.sum(-1, keepdims=True)
+
+
+def table_chromaticity(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
+    """The table's colour, brightness divided out: the median chromaticity of the empty station's saturated pixels."""
+    chroma = _chromaticity(background)
+    hsv = cv2.cvtColor(background, cv2.COLOR_RGB2HSV)
+    table = (hsv[..., 1] > 90) & (hsv[..., 2] > 40) & ~end_effector_mask(background, p)
+    if table.sum() < 0.05 * table.size:
+        raise ProbeplanError("probe record: the empty-station image shows no table (too few table-coloured pixels)")
+    return np.median(chroma[table], axis=0)
+
+
+def empty_station(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
+    """The empty station with its parked end effectors painted out (from the surrounding table or sky).
+
+    The arms move during a probe; where a parked arm stood, a later capture
+    shows whatever is behind it, which must not count as a change.
+    """
+    ee = end_effector_mask(background, p)
+    if not ee.any():
+        return background
+    return cv2.inpaint(background, ee.astype(np.uint8), 5, cv2.INPAINT_TELEA)
+
+
+def object_mask(img: np.ndarray, background: np.ndarray, table: np.ndarray, region: np.ndarray | None = None,
+                p: SilhouetteParams = PARAMS) -> np.ndarray:
+    """Pixels of the object: changed from the empty station, not table-coloured, not the robot.
+
+    ``background`` is the empty station with its arms painted out
+    (:func:`empty_station`). A shadow, or table no longer shaded by a moved
+    arm, only changes the table's brightness, so it keeps the table's
+    chromaticity and is rejected; a black object is caught by being darker
+    than any shadow.
+    """
+    diff = np.linalg.norm(img.astype(np.float32) - background.astype(np.float32), axis=-1) / 255.0
+    changed = diff > p.unchanged
+    off_table = np.linalg.norm(_chromaticity(img) - table, axis=-1) > p.chroma
+    lum_i = img.astype(np.float32).mean(-1) + 1.0
+    lum_b = background.astype(np.float32).mean(-1) + 1.0
+    # darker than any shadow, where the station itself is lit (the side view's sky is black already)
+    very_dark = ((lum_i / lum_b) < p.darker) & (lum_b > 30.0)
+    m = changed & (off_table | very_dark) & ~end_effector_mask(img, p)
+    if region is not None:
+        m &= region
+    m = cv2.morphologyEx(m.astype(np.uint8), cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=8)
+    if n <= 1:
+        return np.zeros(m.shape, bool)
+    areas = stats[1:, cv2.CC_STAT_AREA]
+    # pieces of the object split by an arm in front of it are large; specks at blended edges are not
+    keep = np.zeros(n, bool)
+    keep[1:] = areas >= max(p.min_piece_px, p.min_piece_fraction * areas.max())
+    return keep[labels]
+
+
+def table_region(background: np.ndarray, table: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
+    """Where the table is in a view looking down on it: the convex hull of its table-coloured pixels.
+
+    Seen from above, the object lies on the table, so nothing beyond the
+    table's edge (floor, arms parked over it) can be object.
+    """
+    near = np.linalg.norm(_chromaticity(background) - table, axis=-1) <= p.chroma
+    pts = cv2.findNonZero(near.astype(np.uint8))
+    hull = cv2.convexHull(pts)
+    out = np.zeros(background.shape[:2], np.uint8)
+    cv2.fillConvexPoly(out, hull, 1)
+    return out.astype(bool)
+
+
+def silhouette(mask: np.ndarray) -> Silhouette:
+    vs, us = np.nonzero(mask)
+    if len(us) < 3:
+        return Silhouette(mask, int(len(us)), 0, -1, (math.nan, math.nan), 0.0, 0.0)
+    pts = np.stack([us, vs], 1).astype(np.float64)
+    c = pts.mean(0)
+    cov = np.cov((pts - c).T)
+    evals, evecs = np.linalg.eigh(cov)
+    axis = evecs[:, 1]
+    proj = (pts - c) @ axis
+    extent = float(proj.max() - proj.min() + 1.0)
+    elong = float(math.sqrt(max(evals[0], 0.0) / max(evals[1], 1e-9)))
+    return Silhouette(mask, int(len(us)), int(vs.min()), int(vs.max()), (float(c[0]), float(c[1])), extent, elong)
+
+
+# --------------------------------------------------------------------------- metric scale from the cameras
+
+
+def _top_scale(record: ProbeRecord, u: float, v: float, z: float) -> tuple[np.ndarray, float]:
+    """World point under pixel (u, v) of the top camera at height z, and metres per top-view pixel there."""
+    cam = record.cameras["top"]
+    p0 = cam.pixel_to_plane(u, v, z)
+    p1 = cam.pixel_to_plane(u + 1.0, v, z)
+    p2 = cam.pixel_to_plane(u, v + 1.0, z)
+    return p0, float(math.sqrt(np.linalg.norm(p1 - p0) * np.linalg.norm(p2 - p0)))
+
+
+def _side_px_per_m(record: ProbeRecord, xy: np.ndarray) -> float:
+    """Side-view pixels per metre of height, for a vertical line standing on the table at world (x, y)."""
+    cam = record.cameras["side"]
+    z = record.table_height
+    uv = cam.project(np.array([[xy[0], xy[1], z], [xy[0], xy[1], z + 0.05]]))
+    return float(np.linalg.norm(uv[1] - uv[0]) / 0.05)
+
+
+# --------------------------------------------------------------------------- the features
+
+
+def _ratio(a: float, b: float) -> float:
+    return float(a / b) if b > 0 else math.nan
+
+
+def _sensing(record: ProbeRecord) -> dict[str, float]:
+    """From the robot's own sensing: how hard it pushed, how far it got, and the stiffness that implies."""
+    s = record.sensing
+    if len(s.time) == 0:
+        raise ProbeplanError("probe record: the sensing series is empty")
+    phase = np.asarray(s.phase)
+    active = np.isin(phase, ["deform", "hold"])
+    if not np.any(active):
+        raise ProbeplanError("probe record: the sensing series has no deforming motion (no 'deform' phase)")
+    idx = np.nonzero(active)[0]
+    pos = np.asarray(s.ee_position, float)
+    force = np.asarray(s.force, float)
+    out: dict[str, float] = {
+        "peak_force_n": float(force[idx].max()),
+        "end_force_n": float(force[idx[-1]]),
+    }
+    cmd = None
+    if all(k in s.extra for k in ("cmd_x", "cmd_y", "cmd_z")):
+        cmd = np.stack([s.extra["cmd_x"], s.extra["cmd_y"], s.extra["cmd_z"]], 1)
+    if record.action is ProbeAction.PUSH:
+        # contact onset: the first sample of the deforming motion where the pad feels the object
+        onset = max(1.0, 0.1 * out["peak_force_n"])
+        touching = idx[force[idx] >= onset]
+        if len(touching):
+            z_contact = float(pos[touching[0], 2])
+            z_low = float(pos[idx, 2].min())
+            out["contact_height_m"] = z_contact - record.table_height
+            out["indentation_m"] = z_contact - z_low
+            out["indentation_fraction"] = _ratio(out["indentation_m"], out["contact_height_m"])
+            travel = out["indentation_m"]
+        else:
+            out["contact_height_m"] = math.nan
+            out["indentation_m"] = 0.0
+            out["indentation_fraction"] = 0.0
+            travel = 0.0
+        commanded = (float(cmd[idx[0], 2] - cmd[idx, 2].min()) if cmd is not None else math.nan)
+    else:
+        travel = float(np.linalg.norm(pos[idx[-1]] - pos[idx[0]]))
+        commanded = float(np.linalg.norm(cmd[idx[-1]] - cmd[idx[0]])) if cmd is not None else math.nan
+    out["travel_m"] = travel
+    if "commanded_travel" in s.extra and len(s.extra["commanded_travel"]):
+        commanded = float(s.extra["commanded_travel"][0])
+    out["commanded_travel_m"] = commanded
+    out["travel_ratio"] = _ratio(travel, commanded) if commanded == commanded else math.nan
+    out["stiffness_n_per_m"] = _ratio(out["end_force_n"], max(travel, 1e-4))
+    return out
+
+
+def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PARAMS) -> dict:
+    """Every number the decision tree may use, for the object of ``dimension`` probed in ``record``.
+
+    Raises :class:`ProbeplanError` when the record cannot be measured: a missing
+    or malformed image, a blank capture, no object in the before capture, or an
+    action that does not match the dimension.
+    """
+    dimension = Dimension(dimension)
+    if record.action is not ACTION_FOR[dimension]:
+        raise ProbeplanError(f"probe record: a {dimension.value} object is probed by "
+                             f"{ACTION_FOR[dimension].value}, but the record shows {record.action.value}")
+    sil: dict[str, dict[str, Silhouette]] = {}
+    for view in VIEWS:
+        if view not in record.background or view not in record.cameras:
+            raise ProbeplanError(f"probe record: no empty-station image or camera for the {view} view")
+        raw_bg = _check_image(record.background[view], f"the empty-station {view} image")
+        table = table_chromaticity(raw_bg, p)
+        bg = empty_station(raw_bg, p)
+        # seen from above, only the table can hold the object; from the side it may stand up into the sky
+        region = table_region(raw_bg, table, p) if view == "top" else None
+        sil[view] = {}
+        for phase in PHASES:
+            img = record.images.get(phase, {}).get(view)
+            if img is None:
+                raise ProbeplanError(f"probe record: no {phase} image from the {view} camera")
+            img = _check_image(img, f"the {phase} {view} image", bg.shape)
+            sil[view][phase] = silhouette(object_mask(img, bg, table, region, p))
+        if sil[view]["before"].area_px < p.min_object_px:
+            raise ProbeplanError(f"probe record: no object visible in the before {view} image "
+                                 f"({sil[view]['before'].area_px} object pixels)")
+
+    top, side = sil["top"], sil["side"]
+    feats: dict[str, float] = {}
+    # metric sizes, from the calibrated cameras at the object's place on the table
+    for phase in PHASES:
+        t, s = top[phase], side[phase]
+        if t.area_px:
+            xy, m_per_px = _top_scale(record, *t.centroid, record.table_height)
+            feats[f"{phase}_area_m2"] = t.area_px * m_per_px ** 2
+            feats[f"{phase}_length_m"] = t.principal_extent_px * m_per_px
+            feats[f"{phase}_elongation"] = t.elongation
+            feats[f"{phase}_height_m"] = s.height_px / _side_px_per_m(record, xy[:2]) if s.area_px else 0.0
+        else:
+            feats[f"{phase}_area_m2"] = feats[f"{phase}_length_m"] = feats[f"{phase}_height_m"] = 0.0
+            feats[f"{phase}_elongation"] = 0.0
+        feats[f"{phase}_side_area_px"] = float(s.area_px)
+        feats[f"{phase}_top_area_px"] = float(t.area_px)
+
+    feats["rise_after_m"] = feats["after_height_m"] - feats["before_height_m"]
+    feats.update(_sensing(record))
+    feats.update(_changes(feats, dimension))
+    return feats
+
+
+#: What ``change_during`` and ``change_after`` are measured on, per dimension (for the evidence).
+PRINCIPAL_MEASURE = {
+    Dimension.D1: "top-view silhouette aspect ratio (difference from before)",
+    Dimension.D2: "top-view footprint area (fraction lost since before)",
+    Dimension.D3: "height: sensed indentation fraction during, side-view height lost after",
+}
+
+
+def _changes(f: dict[str, float], dimension: Dimension) -> dict:
+    """How much the action changed the object's principal measure, during it and after recovery."""
+    out: dict = {"principal_measure": PRINCIPAL_MEASURE[dimension]}
+    if dimension is Dimension.D1:
+        # bending turns a straight silhouette into an arc: its aspect ratio grows, whatever the rod's pose
+        # and even where the grippers hide its ends
+        out["change_during"] = f["during_elongation"] - f["before_elongation"]
+        out["change_after"] = f["after_elongation"] - f["before_elongation"]
+    elif dimension is Dimension.D2:
+        # folding lays one half on the other: the footprint halves; flat again, it has its full area
+        out["change_during"] = 1.0 - _ratio(f["during_area_m2"], f["before_area_m2"])
+        out["change_after"] = 1.0 - _ratio(f["after_area_m2"], f["before_area_m2"])
+    else:
+        # the pad hides the pressed top from both cameras while it pushes, but the robot feels it:
+        # how far the surface gave way after contact, as a fraction of the height where contact began
+        out["image_change_during"] = 1.0 - _ratio(f["during_height_m"], f["before_height_m"])
+        out["change_during"] = f["indentation_fraction"]
+        out["change_after"] = 1.0 - _ratio(f["after_height_m"], f["before_height_m"])
+    # the part of the deformation that stayed once the robot let go (0: all of it recovered)
+    out["residual"] = _ratio(max(out["change_after"], 0.0), max(out["change_during"], 1e-3))
+    return out

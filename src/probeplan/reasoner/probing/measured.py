@@ -1,0 +1,129 @@
+"""The offline prober: a decision tree over the deformation the robot measured (paper Fig. 4a).
+
+The robot has acted on the object with the action of its dimension (bend, fold
+or push) and recovered. From the record's captures and sensing,
+:mod:`.features` measures how much of the object's principal measure the
+action changed while it acted (``change_during``) and which part of that change
+stayed after the robot let go (``residual``). The tree then reads::
+
+    change_during ≤ τ_change        → rigid        (no shape change under the action)
+    residual      > τ_residual      → plastic      (the change remained)
+    otherwise                       → bendable / foldable / compressible, by dimension
+
+The two thresholds come from ``thresholds.yaml`` next to this module, written
+by ``probeplan calibrate probing`` (see :mod:`.calibration`). The dimension
+comes from the object's name (perception decided it) and must agree with the
+action in the record; nothing else about the object is known here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import yaml
+
+from ...lab.base import ProbeRecord
+from ...model import ELASTIC_PROPERTY, Dimension, ObjectName, ProbeplanError, Property
+from .base import ProbeDecision, Prober, probers
+from .features import measure
+
+THRESHOLDS_FILE = "thresholds.yaml"
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    """The tree's two cut points, and where they came from."""
+
+    change: float                 # above: the object changed shape under the action
+    residual: float               # above: the change stayed after recovery
+    source: str = ""
+
+    @classmethod
+    def load(cls, path: Path | str | None = None) -> "Thresholds":
+        """The calibrated thresholds: ``path``, or the file bundled with the package."""
+        if path is None:
+            text = resources.files("probeplan.reasoner.probing").joinpath(THRESHOLDS_FILE).read_text()
+            where = f"probeplan/reasoner/probing/{THRESHOLDS_FILE}"
+        else:
+            p = Path(path)
+            if not p.is_file():
+                raise ProbeplanError(f"thresholds file not found: {p}")
+            text, where = p.read_text(), str(p)
+        try:
+            data = yaml.safe_load(text)
+        except yaml.YAMLError as e:
+            raise ProbeplanError(f"{where}: not valid YAML ({str(e).splitlines()[0]})") from None
+        if not isinstance(data, dict) or not isinstance(data.get("thresholds"), dict):
+            raise ProbeplanError(f"{where}: expected a mapping 'thresholds' with change_during and residual")
+        t = data["thresholds"]
+        vals = {}
+        for key in ("change_during", "residual"):
+            v = t.get(key)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+                raise ProbeplanError(f"{where}: thresholds.{key} must be a positive number, got {v!r}")
+            vals[key] = float(v)
+        return cls(vals["change_during"], vals["residual"], where)
+
+    def to_dict(self) -> dict:
+        return {"change_during": self.change, "residual": self.residual, "file": self.source}
+
+
+def _rounded(v):
+    if isinstance(v, float):
+        return None if math.isnan(v) else round(v, 5)
+    return v
+
+
+def classify(features: dict, dimension: Dimension, thresholds: Thresholds) -> tuple[Property, list[dict]]:
+    """Walk the tree on measured ``features``; return the property and the branch taken, node by node."""
+    change, residual = features["change_during"], features["residual"]
+    if not math.isfinite(change):
+        raise ProbeplanError("probe record: the object's shape during the action could not be measured")
+    branch = []
+    deformed = change > thresholds.change
+    branch.append({"node": "shape changed during the action?", "measure": "change_during",
+                   "value": _rounded(change), "threshold": thresholds.change, "answer": "yes" if deformed else "no"})
+    if not deformed:
+        return Property.RIGID, branch
+    if not math.isfinite(residual):
+        raise ProbeplanError("probe record: the object's shape after recovery could not be measured")
+    kept = residual > thresholds.residual
+    branch.append({"node": "change remained after recovery?", "measure": "residual",
+                   "value": _rounded(residual), "threshold": thresholds.residual, "answer": "yes" if kept else "no"})
+    return (Property.PLASTIC if kept else ELASTIC_PROPERTY[dimension]), branch
+
+
+def decide(record: ProbeRecord, name: str, thresholds: Thresholds | None = None) -> ProbeDecision:
+    """The property of the object ``name`` from its probe ``record``, with the measured evidence."""
+    dimension = ObjectName.parse(name).dimension
+    thresholds = thresholds or Thresholds.load()
+    feats = measure(record, dimension)
+    prop, branch = classify(feats, dimension, thresholds)
+    evidence = {
+        "dimension": dimension.value,
+        "action": record.action.value,
+        "principal_measure": feats.pop("principal_measure"),
+        "measurements": {k: _rounded(v) for k, v in feats.items()},
+        "thresholds": thresholds.to_dict(),
+        "branch": branch,
+        "summary": "; ".join(f"{b['node']} {b['answer']} ({b['measure']} {b['value']} vs {b['threshold']})"
+                             for b in branch) + f" → {prop.word}",
+    }
+    return ProbeDecision(prop, evidence, method="measured")
+
+
+@probers.register("measured")
+class MeasuredProber(Prober):
+    """Decides from the measured deformation and recovery, with the calibrated thresholds."""
+
+    name = "measured"
+    needs_action = True
+
+    def __init__(self, thresholds: Path | str | Thresholds | None = None) -> None:
+        self.thresholds = thresholds if isinstance(thresholds, Thresholds) else Thresholds.load(thresholds)
+
+    def decide(self, record: ProbeRecord, name: str) -> ProbeDecision:
+        return decide(record, name, self.thresholds)
