@@ -1,3 +1,105 @@
-"""Commands: run (filled in by its stage)."""
+"""Commands: ``probeplan run`` (the whole pipeline on one scene) and ``probeplan bench run`` (its speed).
 
-from . import app  # noqa: F401
+Exit codes of ``run``: 0 when the plan is valid, 1 when it is not, 2 for bad input.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from . import app
+from .bench import bench_app
+from .kb import KbOption
+
+InstanceOption = Annotated[Optional[int], typer.Option(
+    "--instance", metavar="N", show_default=False, help="Paper instance 1–38 to lay out on the table.")]
+SceneOption = Annotated[Optional[Path], typer.Option(
+    "--scene", metavar="FILE", show_default=False,
+    help="Scene file (YAML): objects: [spec name or path, …], optional name and instruction.")]
+SeedOption = Annotated[int, typer.Option("--seed", metavar="S", help="Layout, camera and lighting seed.")]
+LlmOption = Annotated[str, typer.Option(
+    "--llm", metavar="SPEC", help="Language model for the llm stages: offline, openai:MODEL, record:FILE[=SPEC] "
+                                  "or replay:FILE.")]
+
+
+def _show(d: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(show_lines=False)
+    for col in ("object", "property", "source"):
+        table.add_column(col)
+    for o in d["objects"]:
+        table.add_row(o["name"], ", ".join(o["properties"]), o["source"])
+    Console().print(table)
+    print(f"objects: {len(d['objects'])} ({d['probed']} probed, {d['known']} from the knowledge base {d['kb']})")
+    print(f"plan ({d['plan_length']} steps, shortest possible {d['optimal_length']}, planner {d['planner']}):")
+    for i, step in enumerate(d["plan"], 1):
+        print(f"  {i:3d}. {step}")
+    v = d["validation"]
+    print(f"valid: {v['success']} (replans: {d['replans']})")
+    for e in v["semantic_errors"]:
+        print(f"  {e}")
+    if d["llm_calls"]:
+        print(f"language model: {d['llm_calls']} calls, {d['llm']['tokens_in']} tokens in, "
+              f"{d['llm']['tokens_out']} out")
+    print(f"time: {d['timings']['total']:.1f} s")
+    print(f"report: {d['files']['report_html']}")
+
+
+@app.command("run")
+def run_cmd(
+    out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Directory for the report, images and plan.")],
+    instance: InstanceOption = None,
+    scene: SceneOption = None,
+    seed: SeedOption = 0,
+    kb: KbOption = None,
+    naming: Annotated[str, typer.Option("--naming", metavar="offline|llm", help="Who names the objects.")] = "offline",
+    probing: Annotated[str, typer.Option(
+        "--probing", metavar="measured|image|image+name|robot|robot+tree",
+        help="Who decides an unseen object's property.")] = "measured",
+    domain: Annotated[str, typer.Option(
+        "--domain", metavar="offline|llm", help="Who writes the domain, initial state and goal.")] = "offline",
+    planner: Annotated[str, typer.Option(
+        "--planner", metavar="fast-downward|llm", help="Who writes the plan (any registered planner name).")]
+        = "fast-downward",
+    llm: LlmOption = "offline",
+    max_replans: Annotated[int, typer.Option("--max-replans", metavar="N", help="Replanning rounds at most.")] = 5,
+    timeout: Annotated[float, typer.Option(
+        "--timeout", metavar="S", help="Wall-clock limit for running one plan script in the sandbox.")] = 10.0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the run JSON on stdout.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress on stderr.")] = False,
+) -> None:
+    """Run the whole method on a scene: detect, name, look up or probe, plan, validate, report."""
+    from ..run import RunOptions, run
+    from ..run.progress import Progress, RichProgress
+    from .common import emit
+
+    options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
+                         domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout)
+    data = run(options, Progress() if quiet else RichProgress())
+    emit(data, as_json, _show)
+    if not data["success"]:
+        raise typer.Exit(1)
+
+
+@bench_app.command("run")
+def bench_run_cmd(
+    out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Where the runs and bench.json are written.")],
+    instance: Annotated[int, typer.Option("--instance", metavar="N", help="Paper instance to run.")] = 15,
+    repeats: Annotated[int, typer.Option("--repeats", "-r", min=1, help="Timed runs of each kind.")] = 3,
+    seed: SeedOption = 0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the figures as JSON on stdout.")] = False,
+) -> None:
+    """Wall time of `probeplan run` with an empty knowledge base and with every object known."""
+    from ..run.benchmark import bench_run, show
+
+    from .common import emit
+
+    data = bench_run(out, instance=instance, repeats=repeats, seed=seed)
+    emit(data, as_json, show)
+    if not data["targets_met"]:
+        raise typer.Exit(1)

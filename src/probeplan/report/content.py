@@ -1,0 +1,341 @@
+"""What a run's report says, built from the run JSON and the files the run wrote.
+
+The order follows the pipeline, so a reader new to the method can follow it:
+the scene as the cameras saw it, the objects' properties and where each came
+from, every probe with its three images and measurements, the domain and
+instance the planner worked on, the plan, the validator's verdict, and what
+the run cost in time and language-model calls.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..model import CONSTRAINTS, PROPERTY_MEANINGS, Property
+from .blocks import Block, Bullets, Code, Details, Figure, Figures, Heading, Para, Table
+
+_STAGE_WORDS = {
+    "naming": {"offline": "measured colour, dimension and shape (offline)", "llm": "language model"},
+    "probing": {"measured": "decision tree over measured deformation (offline)", "image": "language model, before image",
+                "image+name": "language model, before image and a label", "robot": "language model, robot's three images",
+                "robot+tree": "language model, following the decision tree"},
+    "domain": {"offline": "compiled from the properties and constraints (offline)", "llm": "written by the language model"},
+}
+_PHASE_WORDS = {"before": "before the action", "during": "during the action", "after": "after the robot let go"}
+_ACTION_WORDS = {"bend": "bent it", "fold": "folded it", "push": "pushed down on it"}
+_TIMING_WORDS = {
+    "setup": "laying out the scene", "capture": "capturing the views", "detect": "detecting the objects",
+    "name": "naming", "kb": "knowledge base look-ups and writes", "probe": "robot actions (probing)",
+    "decide": "deciding properties from the probes", "save": "saving probe images and sensing",
+    "domain": "domain", "instance": "instance (initial state and goal)", "plan": "planning",
+    "validate": "validating in the sandbox", "report": "writing the report", "total": "total",
+}
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    if v is None:
+        return "—"
+    if isinstance(v, list):
+        return ", ".join(_fmt(x) for x in v) if len(v) <= 8 else f"{len(v)} values"
+    return str(v)
+
+
+def _flatten(d: dict, prefix: str = "") -> list[tuple[str, Any]]:
+    rows: list[tuple[str, Any]] = []
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            rows += _flatten(v, key + ".")
+        else:
+            rows.append((key, v))
+    return rows
+
+
+def _words(props: list[str]) -> str:
+    return ", ".join(Property(p).word for p in props) if props else "—"
+
+
+# ---------------------------------------------------------------------------------------------- sections
+
+def _summary(run: dict) -> list[Block]:
+    scene = run["scene"]
+    n = len(run["objects"])
+    title = f"probeplan run: {scene['source']} (seed {scene['seed']})"
+    val = run["validation"]
+    if run["success"]:
+        verdict = (f"The plan was found and validated: {run['plan_length']} steps "
+                   f"(the shortest possible is {run['optimal_length']}), after {run['replans']} replanning "
+                   f"round{'s' if run['replans'] != 1 else ''}.")
+        tone = "ok"
+    else:
+        why = val["semantic_errors"][:1] or [val["syntax_error"] or val["runtime_error"] or val["blocked"]
+                                            or "the goal was not reached"]
+        verdict = (f"No valid plan after {run['replans']} replanning round{'s' if run['replans'] != 1 else ''}: "
+                   f"{why[0]}")
+        tone = "bad"
+    blocks: list[Block] = [
+        Heading(1, title),
+        Para(verdict, tone),
+        Para(f"{n} object{'s' if n != 1 else ''} on the table: {run['probed']} probed by the robot in this run, "
+             f"{run['known']} already in the knowledge base. Instruction: “{scene['instruction']}” "
+             f"Total time {run['timings'].get('total', 0):.1f} s; {run['llm_calls']} language-model call"
+             f"{'s' if run['llm_calls'] != 1 else ''}."),
+        Para("How this run worked: two cameras looked at the table; every object was found and named "
+             "color_dimension_shape; objects already in the knowledge base K kept their known property, and each "
+             "unseen one was handed to the robot, which bent, folded or pushed it (by its dimension) and watched "
+             "whether it changed shape and recovered. With the properties known, the planning domain and the "
+             "problem were generated, a plan was made, and the plan was run as a Python script in a sandbox "
+             "that checks every rule.", "note"),
+    ]
+    st = run["stages"]
+    rows = [["naming", st["naming"], _STAGE_WORDS["naming"].get(st["naming"], "")],
+            ["probing", st["probing"], _STAGE_WORDS["probing"].get(st["probing"], "")],
+            ["domain", st["domain"], _STAGE_WORDS["domain"].get(st["domain"], "")],
+            ["planner", st["planner"], run["planner"]],
+            ["language model", st["llm"], "" if st["llm"] == "offline" else "one model for every model stage"],
+            ["knowledge base", run["kb"], ""]]
+    blocks += [Table(["stage", "choice", "what it means"], rows)]
+    if run["warnings"]:
+        blocks += [Heading(3, "Warnings"), Bullets(run["warnings"])]
+    return blocks
+
+
+def _scene(run: dict) -> list[Block]:
+    f = run["files"]
+    blocks: list[Block] = [
+        Heading(2, "1. The scene", "scene"),
+        Para("What the top and side cameras saw, with each detected object boxed and labelled with its name. "
+             "The white lines join each box to its three nearest neighbours; that graph is what lets a reader "
+             "(or a language model) tell which object is which in the other view."),
+        Figures([Figure(f["annotated_top"], "top view, annotated"), Figure(f["annotated_side"], "side view, annotated")]),
+        Details("the raw views and the empty table", [
+            Figures([Figure(f["top"], "top view"), Figure(f["side"], "side view")]),
+            Figures([Figure(f["background_top"], "empty table, top"),
+                     Figure(f["background_side"], "empty table, side")])]),
+    ]
+    rows = []
+    for d in run["detections"]:
+        rows.append([str(d["index"]), d["name"], d["dimension"], d["shape"], d["color"],
+                     f"({d['position'][0]:+.3f}, {d['position'][1]:+.3f})",
+                     f"{d['extent'][0] * 100:.1f} × {d['extent'][1] * 100:.1f}", f"{d['height'] * 100:.1f}"])
+    blocks += [Para("What perception measured (metres on the table; footprint and height in centimetres):"),
+               Table(["#", "perception's name", "dim.", "shape", "colour", "position x, y (m)", "footprint (cm)",
+                      "height (cm)"], rows)]
+    naming = run.get("naming") or {}
+    if naming.get("matched"):
+        blocks += [Para(f"The language model named the objects from the {naming.get('variant', '')} views; each of "
+                        "its names was tied to the detection whose measured colour, dimension and shape agree best:"),
+                   Table(["model's name", "detection #", "perception's name"],
+                         [[m["name"], str(m["detection"]), m["perception_name"]] for m in naming["matched"]])]
+    return blocks
+
+
+def _source_words(o: dict) -> str:
+    if o["source"] == "probed":
+        return "probed in this run"
+    return f"knowledge base ({o['provenance']})"
+
+
+def _evidence_line(o: dict) -> str:
+    ev = o["evidence"] or {}
+    method = ev.get("method", "")
+    if o["source"] == "kb":
+        return f"stored earlier{' by ' + method if method else ''}"
+    bits = [f"{ev.get('action', '')} → {method}"]
+    summary = ev.get("sensing_summary") or {}
+    if "peak_force_n" in summary:
+        bits.append(f"peak force {summary['peak_force_n']:.3g} N")
+    return "; ".join(b for b in bits if b.strip(" →;"))
+
+
+def _properties(run: dict) -> list[Block]:
+    rows, tones = [], []
+    for o in run["objects"]:
+        rows.append([o["name"], _words(o["properties"]), _source_words(o), _evidence_line(o)])
+        tones.append(o["source"])
+    meanings = [f"`{p.value}`: {PROPERTY_MEANINGS[p]}" for p in Property]
+    return [Heading(2, "2. Physical properties", "properties"),
+            Para("Each object's property and where it came from. A probed object was acted on by the robot in this "
+                 "run and has been added to the knowledge base, so the next run will not touch it."),
+            Table(["object", "property", "source", "evidence"], rows, tones),
+            Details("what the five properties mean", [Bullets(meanings)])]
+
+
+def _evidence_blocks(ev: dict) -> list[Block]:
+    blocks: list[Block] = []
+    prober = dict(ev.get("prober") or {})
+    reasoning = prober.pop("reasoning", None)
+    answers = prober.pop("answers", None)
+    rows = [[k, _fmt(v)] for k, v in _flatten(prober) if not (isinstance(v, str) and len(v) > 160)]
+    long_text = [(k, v) for k, v in _flatten(prober) if isinstance(v, str) and len(v) > 160]
+    if rows:
+        blocks += [Para("What the prober measured and compared:"), Table(["measurement", "value"], rows)]
+    for k, v in long_text:
+        blocks += [Para(f"{k}:"), Code(v)]
+    if reasoning:
+        blocks += [Para("The model's reasoning:"), Code(str(reasoning))]
+    if answers:
+        blocks += [Details(f"the model's {len(answers)} raw answer(s)", [Code(str(a)) for a in answers])]
+    summary = ev.get("sensing_summary") or {}
+    if summary:
+        blocks += [Para("What the robot felt (from its end-effector position and contact force):"),
+                   Table(["sensing", "value"], [[k, _fmt(v)] for k, v in summary.items()])]
+    return blocks
+
+
+def _probe_figures(images: dict, view: str) -> Figures:
+    return Figures([Figure(images.get(ph, {}).get(view, ""), f"{_PHASE_WORDS[ph]} ({view})")
+                    for ph in ("before", "during", "after")])
+
+
+def _probes(run: dict) -> list[Block]:
+    blocks: list[Block] = [Heading(2, "3. Probes", "probes")]
+    probed = [o for o in run["objects"] if o["source"] == "probed"]
+    known = [o for o in run["objects"] if o["source"] == "kb"]
+    if not probed:
+        blocks.append(Para("Nothing was probed: every object was already in the knowledge base."))
+    for o in probed:
+        ev = o["evidence"]
+        action = ev.get("action", "")
+        images = ev.get("images") or {}
+        blocks += [Heading(3, f"{o['name']}: {action} → {_words(o['properties'])}"),
+                   Para(f"The robot {_ACTION_WORDS.get(action, action)}, then undid the action and let go. The three "
+                        f"images are the scene before the action, during it, and after recovery; the property was "
+                        f"decided by `{ev.get('method', '')}`."),
+                   _probe_figures(images, "side"),
+                   Details("the same probe from the top camera", [_probe_figures(images, "top")])]
+        blocks += _evidence_blocks(ev)
+        if ev.get("sensing"):
+            blocks.append(Para(f"Sensing series (CSV, one row per sample): `{ev['sensing']}`"))
+    if known:
+        blocks += [Heading(3, "Known objects"),
+                   Para("These came from the knowledge base with no action. When an earlier run probed them, its "
+                        "images are shown if they are still on disk.")]
+        for o in known:
+            ev = o["evidence"] or {}
+            images = ev.get("images") or {}
+            inner: list[Block] = []
+            if images:
+                inner.append(_probe_figures(images, "side"))
+            inner += _evidence_blocks(ev)
+            line = f"`{o['name']}`: {_words(o['properties'])} ({o['provenance']}"
+            line += f", {ev.get('method')}" if ev.get("method") else ""
+            blocks.append(Details(line + ")", inner or [Para("no evidence stored")]))
+    return blocks
+
+
+def _read(path: str | None) -> str:
+    return Path(path).read_text() if path and Path(path).is_file() else ""
+
+
+def _pipe_table(text: str) -> Table | None:
+    lines = [l.strip() for l in text.splitlines() if l.strip().startswith("|")]
+    rows = [[c.strip() for c in l.strip("|").split("|")] for l in lines]
+    rows = [r for r in rows if not all(set(c) <= set("-: ") for c in r)]
+    return Table(rows[0], rows[1:]) if len(rows) >= 1 else None
+
+
+def _domain(run: dict) -> list[Block]:
+    f = run["files"]
+    kept = set(run["constraints"])
+    blocks: list[Block] = [Heading(2, "4. Domain and instance", "domain")]
+    blocks += [Para("The rules the plan must obey (the constraint set C), as compiled for these objects:"),
+               Bullets([f"{'✔' if c.number in kept else '✘ dropped'}: ({c.number}) {c.text}" for c in CONSTRAINTS])]
+    who = "the language model" if run["stages"]["domain"] == "llm" else "the offline domain generator"
+    blocks += [Para(f"The domain as executable Python (`Object`, `Box` and `Action` with one method per primitive), "
+                    f"written by {who}:"),
+               Details("domain.py", [Code(_read(f.get("domain_python")), "python")])]
+    if f.get("domain_pddl"):
+        blocks += [Details("the same domain and problem as PDDL", [Code(_read(f.get("domain_pddl")), "lisp"),
+                                                                   Code(_read(f.get("problem_pddl")), "lisp")])]
+    table = _pipe_table(_read(f.get("goal")))
+    blocks += [Para("The goal the plan must reach (– means: not required):")]
+    blocks += [table] if table else [Code(_read(f.get("goal")))]
+    script = _read(f.get("script"))
+    init = script.split("# Object Initial State", 1)[1].split('if __name__', 1)[0] if "# Object Initial State" in script else ""
+    if init.strip():
+        blocks += [Details("the initial state (every object outside the bin)",
+                           [Code("# Object Initial State\n" + init.strip(), "python")])]
+    return blocks
+
+
+def _plan(run: dict) -> list[Block]:
+    blocks: list[Block] = [Heading(2, "5. Plan", "plan")]
+    if run["plan"]:
+        blocks += [Para(f"{run['plan_length']} steps by {run['planner']}:"),
+                   Table(["#", "action", "object"], [[str(i), *s.split(" ", 1)] for i, s in enumerate(run["plan"], 1)])]
+    else:
+        blocks.append(Para("The planner returned no plan.", "bad"))
+    if len(run["rounds"]) > 1:
+        rows = []
+        for r in run["rounds"]:
+            problem = ("ok" if r["success"] else
+                       (r["semantic_errors"][0] if r["semantic_errors"] else r["syntax_error"] or r["runtime_error"]
+                        or r["blocked"] or "goal not reached"))
+            rows.append([str(r["round"]), r["case"] or "success", str(r["plan_length"]), problem])
+        blocks += [Para("Replanning: each round's script was run by the validator; its output went back to the planner, "
+                        "which revised its actions and then the plan (case I: a rule was broken; case II: no rule was "
+                        "broken but the goal was not reached)."),
+                   Table(["round", "outcome", "steps", "first problem"], rows,
+                         ["ok" if r["success"] else "bad" for r in run["rounds"]])]
+        scripts = [Details(f"round {r['round']} script", [Code(_read(run["files"].get(f"round_{r['round']}")), "python")])
+                   for r in run["rounds"]]
+        blocks += scripts
+    blocks += [Details("the complete script that was validated (plan.py)", [Code(_read(run["files"].get("script")), "python")])]
+    return blocks
+
+
+def _validation(run: dict) -> list[Block]:
+    v = run["validation"]
+    blocks: list[Block] = [Heading(2, "6. Validation", "validation"),
+                           Para("The script was executed in a sandbox: every action checks its preconditions and "
+                                "prints a `Cannot …` line when a rule is broken; at the end the state is compared with "
+                                "the goal table.")]
+    if v["success"]:
+        blocks.append(Para("Valid: no rule was broken and the goal was reached.", "ok"))
+    else:
+        problems = v["semantic_errors"] + [x for x in (v["syntax_error"], v["runtime_error"], v["blocked"]) if x]
+        if not v["goal_reached"]:
+            problems.append("goal not reached" + (f": {', '.join(v['unreached'])}" if v["unreached"] else ""))
+        blocks += [Para("Not valid.", "bad"), Bullets(problems or ["the script did not succeed"])]
+    blocks += [Para("The script's output:"), Code("\n".join(v["output"]) or "(no output)")]
+    return blocks
+
+
+def _costs(run: dict) -> list[Block]:
+    t = run["timings"]
+    total = t.get("total") or sum(t.values()) or 1.0
+    order = [k for k in _TIMING_WORDS if k in t] + [k for k in t if k not in _TIMING_WORDS]
+    rows = [[_TIMING_WORDS.get(k, k), f"{t[k]:.2f}", f"{100 * t[k] / total:.0f} %" if k != "total" else ""]
+            for k in order]
+    blocks: list[Block] = [Heading(2, "7. Time and language-model use", "costs"),
+                           Table(["stage", "seconds", "share"], rows)]
+    llm = run["llm"]
+    if llm.get("calls"):
+        rows = [[stage, str(u["calls"]), str(u["tokens_in"]), str(u["tokens_out"]), str(u.get("corrections", 0))]
+                for stage, u in llm["by_stage"].items()]
+        rows.append(["all stages", str(llm["calls"]), str(llm["tokens_in"]), str(llm["tokens_out"]),
+                     str(llm.get("corrections", 0))])
+        blocks += [Para(f"Language model `{llm.get('backend', '')}`: calls and tokens per stage (corrections: answers "
+                        "that could not be used and were asked again; a replayed cassette reports the tokens it "
+                        "recorded, 0 when it has none)."),
+                   Table(["stage", "calls", "tokens in", "tokens out", "corrections"], rows)]
+    else:
+        blocks.append(Para("No language model was used."))
+    files = run["files"]
+    blocks += [Heading(3, "Files"),
+               Bullets([f"{k}: `{v}`" for k, v in files.items() if not k.startswith("round_")])]
+    return blocks
+
+
+def build(run: dict) -> tuple[str, list[Block]]:
+    """The report's title and blocks for one run JSON."""
+    blocks = _summary(run) + _scene(run) + _properties(run) + _probes(run) + _domain(run) + _plan(run) \
+        + _validation(run) + _costs(run)
+    title = blocks[0].text if isinstance(blocks[0], Heading) else "probeplan run"
+    return title, blocks

@@ -1,0 +1,87 @@
+"""What one ``probeplan run`` is asked to do: the scene, where to write, and a backend per stage."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..model import ProbeplanError
+
+#: Choices per stage. Planners are reached through the planning registry, so any registered name also works.
+NAMING = ("offline", "llm")
+PROBING = ("measured", "image", "image+name", "robot", "robot+tree")
+DOMAIN = ("offline", "llm")
+PLANNERS = ("fast-downward", "llm")
+DEFAULT_PLANNER = "fast-downward"
+
+LLM_HELP = "openai:MODEL, record:FILE or replay:FILE"
+
+
+@dataclass
+class RunOptions:
+    """Options of one run; :meth:`check` turns every bad combination into one clear error."""
+
+    out: Path
+    instance: int | None = None
+    scene: Path | None = None
+    seed: int = 0
+    kb: Path | None = None
+    naming: str = "offline"
+    probing: str = "measured"
+    domain: str = "offline"
+    planner: str = DEFAULT_PLANNER
+    llm: str = "offline"
+    max_replans: int = 5
+    timeout: float = 10.0
+    lab: str = "mujoco"
+    extra: dict = field(default_factory=dict)
+
+    def model_stages(self) -> list[str]:
+        """The stage flags that ask for a language model, as the user would type them."""
+        stages = []
+        if self.naming == "llm":
+            stages.append("--naming llm")
+        if self.probing != "measured":
+            stages.append(f"--probing {self.probing}")
+        if self.domain == "llm":
+            stages.append("--domain llm")
+        if self.planner == "llm":
+            stages.append("--planner llm")
+        return stages
+
+    def check(self) -> None:
+        from ..llm.spec import parse_llm_spec
+        from ..planning import fast_downward  # noqa: F401  (registers the Fast Downward planners)
+        from ..planning import planners
+
+        if (self.instance is None) == (self.scene is None):
+            raise ProbeplanError("give exactly one of --instance N or --scene FILE")
+        if self.instance is not None and not 1 <= self.instance <= 38:
+            raise ProbeplanError(f"--instance {self.instance}: the paper has instances 1–38")
+        if self.scene is not None and not Path(self.scene).is_file():
+            raise ProbeplanError(f"--scene {self.scene}: no such file")
+        if self.seed < 0:
+            raise ProbeplanError(f"--seed {self.seed}: must be 0 or more")
+        for flag, value, known in (("--naming", self.naming, NAMING), ("--probing", self.probing, PROBING),
+                                   ("--domain", self.domain, DOMAIN)):
+            if value not in known:
+                raise ProbeplanError(f"{flag} {value!r}: expected one of {', '.join(known)}")
+        if self.planner != "llm" and self.planner not in planners.names():
+            raise ProbeplanError(f"--planner {self.planner!r}: expected one of {', '.join(PLANNERS)} "
+                                 f"(registered planners: {', '.join(p for p in planners.names())})")
+        if self.max_replans < 0:
+            raise ProbeplanError(f"--max-replans {self.max_replans}: must be 0 or more")
+        if self.timeout <= 0:
+            raise ProbeplanError(f"--timeout {self.timeout}: must be more than 0 seconds")
+        out = Path(self.out)
+        if out.exists() and not out.is_dir():
+            raise ProbeplanError(f"--out {out}: exists and is not a directory")
+        spec = parse_llm_spec(self.llm)
+        needs = self.model_stages()
+        if needs and spec.is_offline:
+            raise ProbeplanError(f"{' and '.join(needs)} need{'s' if len(needs) == 1 else ''} a language model, "
+                                 f"but --llm is offline: give --llm {LLM_HELP}")
+
+    def stages(self) -> dict:
+        return {"naming": self.naming, "probing": self.probing, "domain": self.domain, "planner": self.planner,
+                "llm": self.llm}
