@@ -347,26 +347,38 @@ def _prism_fit(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: f
     """
     own = c.owned
     free = ~c.others
+    near = np.ones((3, 3), np.uint8)
+    own_near = cv2.dilate(own.astype(np.uint8), near).astype(bool)
+    n_own = int(own.sum())
 
-    def score(h: float) -> tuple[float, np.ndarray]:
+    def score(h: float) -> tuple[float, float, np.ndarray]:
+        """(Dice overlap forgiving one pixel, exact Dice overlap, footprint) of the prism of height ``h``."""
         fp = _walls_removed(c, top_cam, tz, h)
         outline = geo.footprint_outline(fp, c.grid, convex=c.convex)
         if len(outline) < 3:
-            return -1.0, fp
+            return -1.0, -1.0, fp
         sil = geo.prism_silhouette(side_cam, outline, tz, h, c.roi, convex=c.convex) & free
-        union = (sil | own).sum()
-        return (float((sil & own).sum()) / union if union else 0.0), fp
+        sil_near = cv2.dilate(sil.astype(np.uint8), near).astype(bool)
+        total = int(sil.sum()) + n_own
+        if not total:
+            return 0.0, 0.0, fp
+        return (float((sil & own_near).sum() + (own & sil_near).sum()) / total,
+                2.0 * float((sil & own).sum()) / total, fp)
 
+    # Coarse choice with the forgiving overlap: a thin thing is only a pixel or two wide, and a pixel of
+    # misregistration between the views must not read as height. Where heights explain the view about
+    # equally well (a thin thing lying along the line of sight), the lowest is taken.
     top = max(c.h_upper, 0.004)
-    results = {round(float(h), 4): score(float(h)) for h in np.arange(0.0, top + 0.005, 0.004)}
-    best_h = max(results, key=lambda h: results[h][0])
-    for h in np.arange(max(0.0, best_h - 0.004), best_h + 0.0045, 0.001):
-        results.setdefault(round(float(h), 4), score(float(h)))
-    # Where the side view barely tells heights apart (a thin thing lying along the line of sight),
-    # take the lowest height that explains it about as well as the best one.
-    best = max(s for s, _ in results.values())
-    h = min(h for h, (s, _) in results.items() if s >= best - 0.02 * max(best, 1e-6))
-    return h, results[h][1]
+    coarse = {round(float(h), 4): score(float(h)) for h in np.arange(0.0, top + 0.005, 0.004)}
+    best = max(v[0] for v in coarse.values())
+    h0 = min(h for h, v in coarse.items() if v[0] >= best - 0.01 * max(best, 1e-6))
+    # Then the exact overlap, within a step either side.
+    fine = {h: coarse[h] for h in coarse if abs(h - h0) <= 0.004 + 1e-9}
+    for h in np.arange(max(0.0, h0 - 0.004), h0 + 0.0045, 0.001):
+        fine.setdefault(round(float(h), 4), None)
+    fine = {h: v if v is not None else score(h) for h, v in fine.items()}
+    h = max(sorted(fine), key=lambda k: fine[k][1])
+    return h, fine[h][2]
 
 
 def _fit(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float, params: PerceptionParams) -> None:

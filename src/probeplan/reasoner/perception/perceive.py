@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,6 +13,9 @@ from ...model import SceneObject, disambiguate
 from . import annotate
 from .colors import Palette
 from .detect import DetectedObject, PerceptionParams, detect
+
+if TYPE_CHECKING:
+    from .detectors import Detector
 
 
 @dataclass
@@ -54,13 +58,20 @@ class Perception:
 
 
 def perceive(views: Views, background: Views, params: PerceptionParams | None = None,
-             palette: Palette | None = None) -> Perception:
+             palette: Palette | None = None, detector: "Detector | str | None" = None) -> Perception:
     """Detect, measure and name every object in ``views`` against the empty-table ``background``.
 
     Repeated names get ``_2``, ``_3`` … in the order of the objects (left to right in the top view).
+    ``detector`` is a :mod:`~probeplan.reasoner.perception.detectors` name or object; the default
+    is the classical segmentation.
     """
     t0 = time.perf_counter()
-    objects = detect(views, background, params or PerceptionParams(), palette)
+    if detector is None:
+        objects = detect(views, background, params or PerceptionParams(), palette)
+    else:
+        from .detectors import resolve_detector
+
+        objects = resolve_detector(detector).detect(views, background, params or PerceptionParams(), palette)
     for o, name in zip(objects, disambiguate(o.name for o in objects)):
         o.name = name
     return Perception(objects, views, time.perf_counter() - t0)
