@@ -1,0 +1,244 @@
+"""The property reasoner (Alg. 1): K hits and misses, duplicates, evidence, and the namers and probers it uses."""
+
+from __future__ import annotations
+
+import json
+import re
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from probeplan.knowledge import Entry, KnowledgeBase, Provenance
+from probeplan.lab import labs
+from probeplan.lab.base import LabScene, ProbeRecord, ProbeTarget, SensingSeries
+from probeplan.lab.simulator import instance_scene
+from probeplan.llm import ReplayChat
+from probeplan.model import Dimension, ProbeAction, ProbeplanError, Property
+from probeplan.reasoner.namers import LLMNamer, NamedObject, Namer, match_names, namers
+from probeplan.reasoner.probing import ProbeDecision, Prober, probers
+from probeplan.reasoner.reasoner import PropertyReasoner
+
+CASSETTES = Path(__file__).parent / "fixtures" / "cassettes"
+
+
+class ScriptedProber(Prober):
+    """A prober double: answers from a table by base name and remembers what it was shown."""
+
+    name = "scripted"
+
+    def __init__(self, answers: dict[str, Property]) -> None:
+        self.answers = answers
+        self.calls: list[tuple[str, ProbeAction]] = []
+
+    def decide(self, record: ProbeRecord, name: str) -> ProbeDecision:
+        self.calls.append((name, record.action))
+        base = "_".join(name.split("_")[:3])
+        return ProbeDecision(self.answers[base], {"seen_phases": sorted(record.images), "note": "scripted"}, "scripted")
+
+
+class CountingLab:
+    """The MuJoCo lab, counting the probes it is asked for."""
+
+    def __init__(self, lab) -> None:
+        self.lab = lab
+        self.probes: list[tuple[str, ProbeAction]] = []
+
+    def capture(self):
+        return self.lab.capture()
+
+    def capture_background(self):
+        return self.lab.capture_background()
+
+    def probe(self, target, action):
+        self.probes.append((target.label, action))
+        return self.lab.probe(target, action)
+
+
+@pytest.fixture(scope="module")
+def duplicate_scene():
+    """Two identical hard blocks and a cable: three detections, two base names."""
+    lab = labs.create("mujoco")
+    lab.setup(LabScene(["paper_02", "paper_10", "paper_02"], name="dupes"), seed=3)
+    yield lab
+    lab.close()
+
+
+ANSWERS = {"white_3D_cuboid": Property.RIGID, "black_1D_line": Property.BENDABLE}
+
+
+def test_unseen_objects_are_probed_once_per_base_name_and_learned(duplicate_scene, tmp_path):
+    lab = CountingLab(duplicate_scene)
+    prober = ScriptedProber(ANSWERS)
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        result = PropertyReasoner(kb, namers.create("offline"), prober, tmp_path / "out").run(lab)
+        names = [o.name for o in result.objects]
+        assert sorted(names) == ["black_1D_line", "white_3D_cuboid", "white_3D_cuboid_2"]
+        # the duplicate shares the entry its twin just wrote: probed once, then found in K
+        assert len(lab.probes) == 2 and len(prober.calls) == 2
+        by_name = {o.name: o for o in result.objects}
+        assert by_name["white_3D_cuboid_2"].source == "kb"
+        assert {by_name["white_3D_cuboid"].source, by_name["black_1D_line"].source} == {"probed"}
+        assert by_name["white_3D_cuboid_2"].properties == {Property.RIGID}
+        # the action follows the dimension
+        assert dict(prober.calls) == {"white_3D_cuboid": ProbeAction.PUSH, "black_1D_line": ProbeAction.BEND}
+
+        entry = kb.get("black_1D_line")
+        assert entry.provenance is Provenance.PROBED and entry.properties == {Property.BENDABLE}
+        ev = entry.evidence
+        assert ev["method"] == "scripted" and ev["action"] == "bend"
+        assert ev["prober"] == {"seen_phases": ["after", "before", "during"], "note": "scripted"}
+        for phase in ("before", "during", "after"):
+            for view in ("top", "side"):
+                png = Path(ev["images"][phase][view])
+                assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+                assert png.parent == (tmp_path / "out" / "probes" / "black_1D_line").resolve()
+        csv = Path(ev["sensing"]).read_text().splitlines()
+        assert csv[0].startswith("time,ee_x,ee_y,ee_z,force,phase") and len(csv) > 10
+        assert ev["sensing_summary"]["peak_force_n"] >= 0
+        assert len(kb) == 2
+
+
+def test_a_second_run_probes_nothing(duplicate_scene, tmp_path):
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), tmp_path / "a").run(
+            CountingLab(duplicate_scene))
+        lab = CountingLab(duplicate_scene)
+        made = []
+
+        def factory():
+            made.append(1)
+            return ScriptedProber(ANSWERS)
+
+        again = PropertyReasoner(kb, namers.create("offline"), factory, tmp_path / "b").run(lab)
+        assert [o.source for o in again.objects] == ["kb"] * 3
+        assert lab.probes == [] and made == []      # no action, and the prober was never even created
+        assert again.timings["probe"] == 0.0 and not (tmp_path / "b" / "probes").exists()
+        assert {o.name: o.properties for o in again.objects}["black_1D_line"] == {Property.BENDABLE}
+
+
+def test_known_objects_keep_what_k_says(duplicate_scene, tmp_path):
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        kb.put(Entry("white_3D_cuboid", {Property.PLASTIC}, Provenance.MANUAL, {"said": "a person"}))
+        lab = CountingLab(duplicate_scene)
+        prober = ScriptedProber(ANSWERS)
+        result = PropertyReasoner(kb, namers.create("offline"), prober).run(lab)
+        by_name = {o.name: o for o in result.objects}
+        assert by_name["white_3D_cuboid"].properties == {Property.PLASTIC}
+        assert by_name["white_3D_cuboid"].provenance == "manual"
+        assert by_name["white_3D_cuboid"].evidence == {"said": "a person"}
+        assert [label for label, _ in lab.probes] == ["black_1D_line"]
+        assert "images" not in kb.get("black_1D_line").evidence     # no out_dir: nothing saved, nothing claimed
+
+
+def test_inconsistent_knowledge_is_used_with_a_warning(duplicate_scene, tmp_path):
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        kb.put(Entry("black_1D_line", {Property.COMPRESSIBLE}))
+        kb.put(Entry("white_3D_cuboid", {Property.RIGID}))
+        result = PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS)).run(CountingLab(duplicate_scene))
+        assert any("black_1D_line" in w and "is_compressible" in w for w in result.warnings)
+
+
+def test_a_prober_answer_the_dimension_forbids_is_refused(duplicate_scene, tmp_path):
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        bad = ScriptedProber({"white_3D_cuboid": Property.FOLDABLE, "black_1D_line": Property.BENDABLE})
+        with pytest.raises(ProbeplanError, match="is_foldable for white_3D_cuboid"):
+            PropertyReasoner(kb, namers.create("offline"), bad).run(CountingLab(duplicate_scene))
+        assert kb.get("white_3D_cuboid") is None
+
+
+def test_an_empty_table_is_a_clear_error(duplicate_scene, tmp_path):
+    class Nothing(Namer):
+        name = "nothing"
+
+        def name_objects(self, perception):
+            return []
+
+    class EmptyTable(CountingLab):
+        def capture(self):
+            return self.lab.capture_background()
+
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb, pytest.raises(ProbeplanError, match="no object found"):
+        PropertyReasoner(kb, Nothing(), ScriptedProber({})).run(EmptyTable(duplicate_scene))
+
+
+# ---------------------------------------------------------------------------------------------- namers
+
+class _Det:
+    def __init__(self, index, color, dim, shape):
+        self.index, self.color, self.dimension, self.shape = index, color, Dimension(dim), shape
+        self.name = f"{color}_{dim}_{shape}"
+
+
+def test_names_are_matched_to_detections_by_what_they_say():
+    dets = [_Det(1, "white", "3D", "cuboid"), _Det(2, "black", "1D", "line"), _Det(3, "yellow", "3D", "cuboid"),
+            _Det(4, "blue", "2D", "rectangle")]
+    names = ["blue_2D_rectangle", "yellow_3D_cuboid", "white_3D_cuboid", "black_1D_line"]
+    assert match_names(names, dets) == [3, 2, 0, 1]
+    # a wrong colour still matches on dimension and shape; the dimension matters most
+    assert match_names(["red_1D_line", "gray_3D_cube", "blue_2D_circle", "green_3D_cuboid"], dets) == [1, 0, 3, 2]
+    # when names cannot be told apart, the model's order is kept
+    same = [_Det(1, "red", "3D", "cuboid"), _Det(2, "red", "3D", "cuboid")]
+    assert match_names(["red_3D_cuboid", "red_3D_cuboid_2"], same) == [0, 1]
+    with pytest.raises(ProbeplanError, match="2 name"):
+        match_names(["red_3D_cuboid", "red_3D_cuboid_2"], dets)
+
+
+def test_llm_namer_ties_the_models_names_to_the_right_detections(tmp_path):
+    lab = labs.create("mujoco")
+    try:
+        lab.setup(instance_scene(15), seed=0)
+        from probeplan.reasoner.perception import perceive
+
+        perception = perceive(lab.capture(), lab.capture_background())
+    finally:
+        lab.close()
+    model = ReplayChat(CASSETTES / "instance15.json")
+    named = LLMNamer(model).name_objects(perception)
+    answer = ["white_3D_cuboid", "yellow_3D_cuboid", "white_3D_cylinder", "blue_2D_rectangle", "black_1D_line",
+              "brown_3D_cylinder"]
+    assert [n.name for n in named] == answer                     # the model's order is the handling order
+    for n in named:                                              # each name sits on the detection that looks like it
+        assert (n.detection.dimension.value, n.detection.shape) == tuple(n.name.split("_")[1:3])
+    assert len({id(n.detection) for n in named}) == 6
+    assert model.usage.by_stage["name_objects"].calls == 2
+    with pytest.raises(ProbeplanError, match="--naming llm needs a language model"):
+        namers.create("llm", model=None)
+
+
+# ---------------------------------------------------------------------------------------------- probers
+
+def _record(action: ProbeAction, dimension: Dimension) -> ProbeRecord:
+    img = np.zeros((48, 64, 3), np.uint8)
+    n = 5
+    sensing = SensingSeries(np.linspace(0, 1, n), np.zeros((n, 3)), np.zeros(n), ["deform"] * n)
+    return ProbeRecord(action, ProbeTarget((0.0, 0.0), (0.1, 0.1), 0.05, dimension, "x"),
+                       {ph: {"top": img, "side": img} for ph in ("before", "during", "after")},
+                       {"top": img, "side": img}, {}, sensing, 1.0, 0.1, 0.75)
+
+
+def test_language_model_probers_adapt_probe_property(tmp_path):
+    cassette = json.loads((CASSETTES / "probe_variants.json").read_text())
+    model = ReplayChat(CASSETTES / "probe_variants.json")
+    image = probers.create("image", model=model)
+    assert image.needs_action is False and probers.create("robot", model=model).needs_action is True
+    d = image.decide(_record(ProbeAction.PUSH, Dimension.D3), "white_3D_cuboid")
+    assert d.method == "image" and isinstance(d.property, Property)
+    assert d.evidence["answers"] == cassette["responses"]["probe"][:1]
+    assert d.evidence["reasoning"] and d.evidence["views"] == ["side"]
+    assert d.evidence["backend"].startswith("replay:")
+    # the decision's evidence is what K stores
+    assert Entry("white_3D_cuboid", {d.property}, Provenance.PROBED, d.evidence).evidence == d.evidence
+
+
+def test_language_model_probers_need_a_model():
+    assert {"measured", "image", "image+name", "robot", "robot+tree"} <= set(probers.names())
+    for variant in ("image", "image+name", "robot", "robot+tree"):
+        with pytest.raises(ProbeplanError, match=re.escape(f"--probing {variant} needs a language model")):
+            probers.create(variant)
+    with pytest.raises(ProbeplanError, match="unknown prober 'nope'"):
+        probers.create("nope")
