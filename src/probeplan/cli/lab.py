@@ -77,3 +77,149 @@ def scene_cmd(
                       f"{out}/side.png in {r['wall_time_s']:.2f} s", soft_wrap=True)
 
     emit(result, as_json, human)
+
+
+def save_probe(record, out: Path, name: str, spec_name: str) -> dict:
+    """Write a probe's images, background and sensing series under ``out``; return the JSON result."""
+    from ..lab.probing import summarize
+
+    out.mkdir(parents=True, exist_ok=True)
+    images = {ph: {v: str(_save_png(img, out / f"{ph}_{v}.png")) for v, img in views.items()}
+              for ph, views in record.images.items()}
+    background = {v: str(_save_png(img, out / f"background_{v}.png")) for v, img in record.background.items()}
+    series = record.sensing.save(out / "sensing.csv")
+    return {
+        "object": name,
+        "spec": spec_name,
+        "action": record.action.value,
+        "images": images,
+        "background": background,
+        "cameras": {v: camera_dict(c) for v, c in record.cameras.items()},
+        "table_height": record.table_height,
+        "sensing": {**summarize(record), "series": str(series)},
+        "sim_time_s": round(record.sim_time_s, 3),
+        "wall_time_s": round(record.wall_time_s, 3),
+        "real_time_factor": round(record.sim_time_s / record.wall_time_s, 3) if record.wall_time_s > 0 else None,
+    }
+
+
+def _probe_action(action: str, spec):
+    from ..model import ProbeAction
+
+    if action == "auto":
+        return ProbeAction.for_dimension(spec.dimension)
+    try:
+        return ProbeAction(action)
+    except ValueError:
+        raise ProbeplanError(f"unknown action {action!r} (expected auto, bend, fold or push)") from None
+
+
+@app.command("probe")
+def probe_cmd(
+    obj: Optional[str] = typer.Option(None, "--object", help="Spec name (paper_05, lookalike_A) or an unambiguous paper object name."),
+    spec_file: Optional[Path] = typer.Option(None, "--spec", help="Object spec YAML file."),
+    action: str = typer.Option("auto", "--action", help="auto (by the object's dimension), bend, fold or push."),
+    seed: int = typer.Option(0, "--seed", help="Seed of placement, lighting and camera jitter at the station."),
+    out: Path = typer.Option(..., "--out", help="Directory for the images, sensing.csv and probe.json."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+) -> None:
+    """Probe one object at the probing station: deform, recover, and capture before / during / after."""
+    from ..lab.simulator import probe_spec
+    from ..lab.spec import load_spec_file, resolve_spec
+    from .common import dumps
+
+    if (obj is None) == (spec_file is None):
+        raise ProbeplanError("give exactly one of --object NAME or --spec FILE")
+    spec = resolve_spec(obj) if obj is not None else load_spec_file(spec_file)
+    act = _probe_action(action, spec)
+    record = probe_spec(spec, act, seed=seed, label=obj or spec.name)
+    result = save_probe(record, out, obj or spec.name, spec.name)
+    (out / "probe.json").write_text(dumps(result) + "\n")
+
+    def human(r: dict) -> None:
+        s = r["sensing"]
+        console.print(f"{r['object']}: {r['action']} + recover, peak force {s['peak_force_n']:.1f} N, travel "
+                      f"{s['achieved_travel_m'] * 1000:.0f}/{s['commanded_travel_m'] * 1000:.0f} mm, "
+                      f"{r['sim_time_s']:.2f} s simulated in {r['wall_time_s']:.2f} s -> {out}", soft_wrap=True)
+
+    emit(result, as_json, human)
+
+
+@bench_app.command("lab")
+def bench_lab(
+    trials: int = typer.Option(1, "--trials", help="Probes per object."),
+    objects: str = typer.Option("all", "--objects", help="Comma-separated spec names, or 'all' for the bundled library."),
+    instance: int = typer.Option(8, "--instance", help="Paper instance for the scene timing (8 has 7 objects)."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Directory for bench_lab.json."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+) -> None:
+    """Time probes (all captures) and a 7-object scene (composed, both views rendered); report peak memory."""
+    import resource
+    import statistics
+
+    from ..lab import labs
+    from ..lab.simulator import instance_scene, probe_spec
+    from ..lab.spec import library_names, resolve_spec
+    from ..model import ProbeAction
+    from .common import dumps
+
+    if trials < 1:
+        raise ProbeplanError("--trials must be at least 1")
+    names = list(library_names()) if objects == "all" else [n.strip() for n in objects.split(",") if n.strip()]
+    specs = [resolve_spec(n) for n in names]
+
+    scene_times = []
+    with labs.create("mujoco") as lab:
+        for k in range(max(trials, 3)):
+            t0 = time.perf_counter()
+            lab.setup(instance_scene(instance), seed=k)
+            lab.capture()
+            scene_times.append(time.perf_counter() - t0)
+        n_objects = len(lab.layout())
+    rss_scene = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+    probes = []
+    for spec in specs:
+        act = ProbeAction.for_dimension(spec.dimension)
+        for k in range(trials):
+            r = probe_spec(spec, act, seed=k)
+            probes.append({"object": spec.name, "action": act.value, "seed": k, "wall_time_s": round(r.wall_time_s, 3),
+                           "sim_time_s": round(r.sim_time_s, 3), "real_time_factor": round(r.sim_time_s / r.wall_time_s, 3)})
+    walls = [p["wall_time_s"] for p in probes]
+    rss_all = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    result = {
+        "probe": {
+            "count": len(probes),
+            "wall_time_s": {"median": round(statistics.median(walls), 3), "max": round(max(walls), 3)},
+            "real_time_factor": {"median": round(statistics.median(p["real_time_factor"] for p in probes), 3),
+                                 "min": round(min(p["real_time_factor"] for p in probes), 3)},
+            "target_wall_time_s": 5.0,
+            "meets_target": max(walls) <= 5.0,
+            "runs": probes,
+        },
+        "scene": {
+            "instance": instance, "objects": n_objects,
+            "first_s": round(scene_times[0], 3),
+            "warm_median_s": round(statistics.median(scene_times[1:]), 3),
+            "max_s": round(max(scene_times), 3),
+            "target_s": 2.0,
+            "meets_target": max(scene_times) <= 2.0,
+        },
+        "memory": {"peak_rss_mb_after_scene": round(rss_scene, 1), "peak_rss_mb": round(rss_all, 1),
+                   "target_mb": 2048, "meets_target": rss_all < 2048},
+    }
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "bench_lab.json").write_text(dumps(result) + "\n")
+
+    def human(r: dict) -> None:
+        p, s, m = r["probe"], r["scene"], r["memory"]
+        console.print(f"probe ({p['count']} runs): wall median {p['wall_time_s']['median']:.2f} s, max "
+                      f"{p['wall_time_s']['max']:.2f} s (target 5 s), real-time factor median "
+                      f"{p['real_time_factor']['median']:.2f}", soft_wrap=True)
+        console.print(f"scene ({s['objects']} objects, both views): first {s['first_s']:.2f} s, warm median "
+                      f"{s['warm_median_s']:.2f} s, max {s['max_s']:.2f} s (target 2 s)", soft_wrap=True)
+        console.print(f"memory: peak RSS {m['peak_rss_mb_after_scene']:.0f} MB after the scene, "
+                      f"{m['peak_rss_mb']:.0f} MB overall (target < 2048 MB)", soft_wrap=True)
+
+    emit(result, as_json, human)

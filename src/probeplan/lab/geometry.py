@@ -272,7 +272,7 @@ def _solid(spec: ObjectSpec, n: int) -> ObjectModel:
     for j in range(n):
         z0, z1 = j * h, (j + 1) * h
         # Each layer is a hair narrower than the one below, so layers pressed into each other do not z-fight.
-        sh = 1.0 - 0.002 * j
+        sh = 1.0 - 0.0005 * j
         if g.shape == "box":
             sx, sy, _ = g.size
             geom = GeomPart("box", (sh * sx / 2, sh * sy / 2, h / 2), volume=sx * sy * h)

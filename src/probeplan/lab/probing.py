@@ -32,7 +32,7 @@ import numpy as np
 from ..model import ProbeAction, ProbeplanError
 from .base import PHASES, ProbeRecord, ProbeTarget, SensingSeries
 from .geometry import deformable_model
-from .mjcf import EE_JOINTS, GROUP_OBJECT, station_xml
+from .mjcf import EE_JOINTS, GROUP_OBJECT, GROUP_ROBOT, station_xml
 from .spec import ObjectSpec
 from .world import camera_poses, light_poses, rng_for
 
@@ -301,7 +301,7 @@ class Station:
         dt = m.opt.timestep
         every = max(1, int(round(0.01 / dt)))           # sensing at 100 Hz
         times, pos, force, phases, extra = [], [], [], [], {k: [] for k in
-                                                            ("cmd_x", "cmd_y", "cmd_z", "torque", "other_force")}
+                                                            ("cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "grippers_closed")}
         images: dict[str, dict[str, np.ndarray]] = {}
         background: dict[str, np.ndarray] = {}
         other = "ee_b" if plan.acting == "ee_a" else "ee_a"
@@ -328,17 +328,17 @@ class Station:
                     extra["cmd_x"].append(cmd[0]), extra["cmd_y"].append(cmd[1]), extra["cmd_z"].append(cmd[2])
                     extra["torque"].append(float(np.linalg.norm(d.actuator_force[a[3:]])))
                     extra["other_force"].append(float(np.linalg.norm(d.actuator_force[self._act[other][:3]])))
+                    extra["grippers_closed"].append(float(sum(d.eq_active[eq] for eq in self._weld.values())))
                     phases.append(seg.phase)
             self._check(t)
             if seg.phase == "settle":
                 images["before"] = self._render()
-                background = self._render(hidden=(GROUP_OBJECT,))
+                background = self._render(hidden=(GROUP_OBJECT, GROUP_ROBOT))  # the empty station
             elif seg.phase == "hold":
                 images["during"] = self._render()
         images["after"] = self._render()
         sensing = SensingSeries(np.array(times), np.array(pos), np.array(force), phases,
                                 {k: np.array(v) for k, v in extra.items()})
-        sensing.extra["grasped"] = np.full(len(times), float(len(self.grasped)))
         sensing.extra["commanded_travel"] = np.full(len(times), plan.deform_travel)
         record = ProbeRecord(self.action, self.target, {ph: images[ph] for ph in PHASES}, background,
                              dict(self.cameras), sensing, sim_time_s=t, wall_time_s=time.perf_counter() - wall0,
@@ -372,7 +372,7 @@ def summarize(record: ProbeRecord) -> dict:
         "commanded_travel_m": round(commanded, 4),
         "achieved_travel_m": round(achieved, 4),
         "travel_ratio": round(achieved / commanded, 3) if commanded > 0 else 0.0,
-        "grippers_closed": int(s.extra["grasped"][0]) if "grasped" in s.extra else 0,
+        "grippers_closed": int(s.extra["grippers_closed"].max()) if "grippers_closed" in s.extra else 0,
     }
     if record.action is ProbeAction.PUSH:
         # the pad first feels the object where the force rises; how far it got below that is the indentation

@@ -10,7 +10,7 @@ appearance:
   shininess: 0.1
 material:
   young_modulus: 3.0e5
-  damping: 0.02
+  damping: 0.002
   yield_strain: 0.012
   mass: 0.45
   friction: 1.0

@@ -9,7 +9,7 @@ appearance:
   shininess: 0.1
 material:
   young_modulus: 3.0e5   # Pa, soft clay
-  damping: 0.02
+  damping: 0.002
   yield_strain: 0.01     # yields at about 3 kPa
   mass: 0.30
   friction: 0.9
