@@ -76,8 +76,13 @@ class BoxDetection:
 
     @property
     def pixel_box(self) -> Box:
-        """The smallest whole-pixel box covering it, in perception's (exclusive) convention."""
-        return (math.floor(self.x0), math.floor(self.y0), math.ceil(self.x1), math.ceil(self.y1))
+        """The smallest whole-pixel box covering it, in perception's (exclusive) convention.
+
+        Corners within a thousandth of a pixel of a pixel edge are on it: the model's boxes are
+        float32 fractions of the image size, and 0.3 × 100 must stay 30, not become 31.
+        """
+        eps = 1e-3
+        return (math.floor(self.x0 + eps), math.floor(self.y0 + eps), math.ceil(self.x1 - eps), math.ceil(self.y1 - eps))
 
     @property
     def area(self) -> float:
