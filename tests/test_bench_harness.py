@@ -38,7 +38,8 @@ class ArithBenchmark(Benchmark):
             time.sleep(0.4)
         if trial.method == "flaky" and trial.index == 1 and not Path(os.environ.get("ARITH_FIXED", "/nonexistent")).exists():
             raise ProbeplanError("flaky trial fails until ARITH_FIXED exists")
-        return {"value": int(trial.case) * 1000 + trial.index, "seed_mod": trial.seed % 97, "pid": os.getpid()}
+        return {"value": int(trial.case) * 1000 + trial.index, "seed_mod": trial.seed % 97, "pid": os.getpid(),
+                "cwd": os.getcwd()}
 
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         total = sum(r["result"]["value"] for r in records)
@@ -117,8 +118,16 @@ def test_local_pool_gives_the_same_results_as_one_process(tmp_path):
     two = _sweep(tmp_path / "two", workers=2)
     strip = lambda run: sorted((r["key"], r["result"]["value"], r["result"]["seed_mod"]) for r in run.records)
     assert strip(one.runs[0]) == strip(two.runs[0])
-    assert len({r["result"]["pid"] for r in two.runs[0].records}) >= 1
     assert all(r["result"]["pid"] != os.getpid() for r in two.runs[0].records)
+    # each worker process works in a directory of its own (scratch files of tools cannot collide),
+    # removed when the sweep ends; the driver stays where it was
+    cwd_of = {}
+    for r in two.runs[0].records:
+        cwd_of.setdefault(r["result"]["pid"], set()).add(r["result"]["cwd"])
+    cwds = [c for s in cwd_of.values() for c in s]
+    assert all(len(s) == 1 for s in cwd_of.values()) and len(set(cwds)) == len(cwd_of)
+    assert all(c != os.getcwd() and not Path(c).exists() for c in cwds)
+    assert all(r["result"]["cwd"] == os.getcwd() for r in one.runs[0].records)
 
 
 KILL_SCRIPT = """

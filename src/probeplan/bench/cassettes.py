@@ -17,10 +17,15 @@ from .trial import Trial
 
 
 def check_sweep_llm(spec: str) -> str:
-    """Check an --llm value for a sweep; return it normalised."""
+    """Check an --llm value for a sweep; return it normalised, with an absolute cassette directory
+    (workers run in directories of their own)."""
+    from dataclasses import replace
+
     from ..llm.spec import parse_llm_spec
 
     parsed = parse_llm_spec(spec)
+    if parsed.backend in ("replay", "record"):
+        parsed = replace(parsed, target=str(Path(parsed.target).resolve()))
     if parsed.backend == "replay":
         path = Path(parsed.target)
         if not path.is_dir():

@@ -10,6 +10,9 @@ uninterrupted one).
 from __future__ import annotations
 
 import importlib
+import os
+import shutil
+import tempfile
 import time
 import traceback
 from contextlib import nullcontext
@@ -25,14 +28,35 @@ from .store import TrialStore
 from .trial import Trial, record
 
 
-def execute(job: tuple[str, str, SweepOptions, Trial]) -> dict:
+_private_cwd: str | None = None
+
+
+def _isolate_worker(driver_pid: int, base: str) -> None:
+    """Give a worker process a working directory of its own (once).
+
+    Some tools write scratch files into the current directory (Fast Downward's
+    translator writes ``output.sas`` there while it runs), so workers sharing
+    the driver's directory would read each other's files. Every path a trial
+    uses is absolute, so moving is safe; the driver itself never moves, and
+    removes ``base`` when the sweep ends.
+    """
+    global _private_cwd
+    if _private_cwd is None and os.getpid() != driver_pid:
+        Path(base).mkdir(parents=True, exist_ok=True)
+        _private_cwd = tempfile.mkdtemp(prefix=f"worker{os.getpid()}-", dir=base)
+        os.chdir(_private_cwd)
+
+
+def execute(job: tuple[str, str, SweepOptions, Trial, int]) -> dict:
     """Run one trial and return its record; never raises (a failure is a record too). Runs in a worker.
 
-    ``job`` names the module that registers the benchmark, so a worker process can load it.
+    ``job`` names the module that registers the benchmark, so a worker process can load it, and the
+    driver's process id.
     """
-    module, bench_name, opts, trial = job
+    module, bench_name, opts, trial, driver_pid = job
     start = time.perf_counter()
     try:
+        _isolate_worker(driver_pid, str(Path(opts.cache_dir) / "workers"))
         importlib.import_module(module)
         result = get_benchmark(bench_name).run_trial(trial, opts)
         return record(trial, status="ok", result=result, wall_s=time.perf_counter() - start)
@@ -117,7 +141,7 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
     if opts.uses_llm:
         opts = SweepOptions(**{**vars(opts), "llm": check_sweep_llm(opts.llm)})
     if not opts.cache_dir:
-        opts = SweepOptions(**{**vars(opts), "cache_dir": str(out_dir / "cache")})
+        opts = SweepOptions(**{**vars(opts), "cache_dir": str((out_dir / "cache").resolve())})
     runs: list[BenchmarkRun] = []
     for name in names:
         bench = get_benchmark(name)
@@ -135,7 +159,7 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
                 if store.finished(t.key):
                     run.reused += 1
                 else:
-                    jobs.append((type(run.benchmark).__module__, run.benchmark.name, opts, t))
+                    jobs.append((type(run.benchmark).__module__, run.benchmark.name, opts, t, os.getpid()))
         by_bench = {r.benchmark.name: r for r in runs}
         with _progress(progress) as bar:
             tasks = {}
@@ -159,6 +183,7 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
                                      f"finished trials are kept in {store.path}: run the same command to resume") from None
         for run in runs:
             run.records = list(store.select(t.key for t in run.trials))
+    shutil.rmtree(Path(opts.cache_dir) / "workers", ignore_errors=True)
 
     from .outputs import write_outputs
 
