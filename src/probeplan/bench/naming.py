@@ -3,9 +3,10 @@
 Every occurrence of every object in the chosen instances counts (184 objects
 in the 38 instances, 1840 names at T = 10). Methods: ``offline`` (perception's
 names, matched to the true objects by table position) and ``llm`` (the
-language model naming the objects from the BB+Graph views with the detected
-count, matched by the best agreement of names, since its list has no
-positions). Colour is scored too but, as in the paper, not part of the total.
+pipeline's language-model namer: the model names the objects from the
+BB+Graph views with the detected count, and the namer ties each name to a
+detection; the name is scored against the true object under that detection,
+by position, i.e. where the robot would act on it). Colour is scored too but, as in the paper, not part of the total.
 An object that got no name (missed, or the model's answer unusable after
 the stage's corrections) counts as wrong on every part.
 """
@@ -67,12 +68,12 @@ class NamingBenchmark(Benchmark):
         else:
             cap = stages.capture_instance(int(trial.case), trial.scene_seed)
             try:
-                names = stages.llm_names(trial, cap, "bb+graph", expected_count=len(cap.perception.objects))
+                named, _ = stages.llm_named_objects(trial, cap)
             except ProbeplanError as e:
                 if not stages.is_no_answer(e):
                     raise
-                names, no_answer = [], str(e)      # the model named nothing usable: every object unnamed
-            score = stages.score_llm_names(cap, names)
+                named, no_answer = [], str(e)      # the model named nothing usable: every object unnamed
+            score = stages.score_found(cap, found=named)
         objects = []
         for o in score.objects:
             dim_ok, shape_ok, color_ok = name_parts_ok(o.truth, o.predicted)

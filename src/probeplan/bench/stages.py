@@ -199,13 +199,18 @@ def score_found(capture: SceneCapture, found: list[Any] | None = None, names: li
     return score_scene(found, capture.truth_names, truth_positions=capture.truth_positions, keys=capture.truth_specs)
 
 
-def score_llm_names(capture: SceneCapture, names: list[str]):
-    """Score a model's names given in the order of the detections (name i is detection i), by position;
-    a list of another length falls back to the best agreement of names."""
-    objs = capture.perception.objects
-    if len(names) != len(objs):
-        return score_found(capture, names=names)
-    return score_found(capture, found=[_Named(n, tuple(o.position)) for n, o in zip(names, objs)])
+def llm_named_objects(trial: Trial, capture: SceneCapture) -> tuple[list[_Named], dict]:
+    """The language-model namer of the pipeline on a scene: each name tied to the detection the
+    namer gave it to (so it is scored where the robot would act), and the namer's details."""
+    from ..reasoner.namers import namers
+
+    model = chat_model(trial)
+    try:
+        namer = namers.create("llm", model=model, variant="bb+graph")
+        named = namer.name_objects(capture.perception)
+        return [_Named(n.name, tuple(n.detection.position)) for n in named], namer.details()
+    finally:
+        model.close()
 
 
 #: Our variant names → what name_objects is told is drawn on the annotated views.
