@@ -173,6 +173,15 @@ def test_sensing_follows_the_probe_phases():
     assert gripper_pixels(rec.background["side"]).sum() == 0
 
 
+def test_same_seed_same_probe():
+    again = probe_spec(resolve_spec("paper_06"), ProbeAction.FOLD, seed=1)
+    first = probed("paper_06", 1)
+    for phase in ("before", "during", "after"):
+        for view in ("top", "side"):
+            assert np.array_equal(first.images[phase][view], again.images[phase][view])
+    assert np.array_equal(first.sensing.force, again.sensing.force)
+
+
 def test_push_feels_the_top_where_the_object_is():
     rec = probed("paper_14", 0)
     s = summarize(rec)

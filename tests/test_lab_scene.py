@@ -118,7 +118,7 @@ def test_same_seed_same_images_and_other_seed_other_layout(lab):
 
 
 def test_layout_has_no_overlap_and_every_object_shows_in_both_views(lab):
-    for n in (8, 12, 37):
+    for n in dataset.INSTANCE_NUMBERS:  # all 38 paper instances
         lab.setup(instance_scene(n), seed=n)
         laid = lab.layout()
         for i, p in enumerate(laid):
