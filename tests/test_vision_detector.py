@@ -40,6 +40,10 @@ def save_tiny_grounding_dino(path) -> None:
     from transformers import (BertConfig, BertTokenizer, GroundingDinoConfig, GroundingDinoForObjectDetection,
                               GroundingDinoImageProcessor, GroundingDinoProcessor, SwinConfig)
 
+    from probeplan.local_models import quiet_transformers
+
+    quiet_transformers()      # as loading does: no backend notices or progress bars in the test output
+
     path.mkdir(parents=True, exist_ok=True)
     vocab = path / "vocab.txt"
     vocab.write_text("\n".join(VOCAB) + "\n")
