@@ -86,3 +86,20 @@ def test_llm_robot_variant_on_paper_and_user_objects(tmp_path):
     assert by["sheet"]["action"] == "fold" and by["sheet"]["decided"] == "is_plastic"
     report = (tmp_path / "user" / "report.md").read_text()
     assert "| cable | is_bendable | 100.00 |" in report and "| sheet | (unknown) | is_plastic ×1 |" in report
+
+
+def test_measured_prober_on_a_lookalike_pair(tmp_path):
+    res = run_sweep(["probing"], SweepOptions(trials=1, objects=("5", "A")), tmp_path, workers=2, progress=False)
+    run = res.runs[0]
+    assert not run.failed, [r["error"] for r in run.failed]
+    by = {r["case"]: r["result"] for r in run.records}
+    assert by["5"]["truth"] == "is_compressible" and by["A"]["truth"] == "is_rigid"
+    for r in by.values():
+        assert r["action"] == "push" and r["name"] == "white_3D_cylinder"
+        assert r["correct"] == (r["decided"] == r["truth"]) and Property(r["decided"])
+        assert r["evidence"]                                 # the prober says why
+    assert {t["target"] for t in run.summary.targets} == {"measured ≥ 98 % overall (objects 1–14)",
+                                                          "measured ≥ 98 % on the look-alikes"}
+    report = (tmp_path / "report.md").read_text()
+    assert "### Look-alike objects (Fig. 8)" in report and "| 3D (5, A, B) |" in report
+    assert (tmp_path / "probing" / "fig8b_lookalikes.png").exists()

@@ -151,13 +151,14 @@ class ProbingBenchmark(Benchmark):
             row += [pp["objects"].get(c, {}).get(m) for m in pp["methods"]]
             rows.append(row)
         overall = {m: self._accuracy(records, m, set(main)) for m in methods}
-        rows.append(["all", "", ""] + [overall[m][0] for m in methods] + [pp["overall"][m] for m in pp["methods"]])
+        rows.append(["overall", "", ""] + [overall[m][0] for m in methods] + [pp["overall"][m] for m in pp["methods"]])
         if main:
             s.tables.append(Table(
                 "Probing accuracy per object (Table 1c)",
                 ["object", "dim", "property"] + [f"{m} %" for m in methods] + [f"paper: {m} %" for m in pp["methods"]],
                 rows, note="Accuracy over the trials of each object (R rigid, B bendable, F foldable, C compressible, "
-                           "P plastic). `measured` is our offline method; the paper has no offline column."))
+                           "P plastic). `measured` is our offline method; the paper has no offline column. "
+                           "Overall: ours over the objects run, the paper's over objects 1–14."))
         s.metrics["overall"] = {m: {"accuracy": overall[m][0], "trials": overall[m][1]} for m in methods}
         s.metrics["by_object"] = {c: {m: self._accuracy(records, m, {c})[0] for m in methods} for c in cases}
         self._lookalike_table(s, records, methods, cases)
@@ -181,8 +182,8 @@ class ProbingBenchmark(Benchmark):
             o = paper_object(c)
             rows.append([c, o.name, _LETTER[truth[o.spec]]] + [self._accuracy(records, m, {c})[0] for m in ms] + [None])
         groups = [("3D (5, A, B)", {"5", "A", "B"}), ("2D (7, C)", {"7", "C"}), ("all five", set(LOOKALIKE_CASES))]
-        paper_col = {"3D (5, A, B)": ", ".join(f"{m} {v}" for m, v in pl["three_d"].items()),
-                     "all five": f"{pl['overall']} (both methods)"}
+        paper_col = {"3D (5, A, B)": ", ".join(f"{m} {v:.2f}" for m, v in pl["three_d"].items()),
+                     "all five": f"{pl['overall']:.2f} (robot and robot+tree)"}
         for label, ids in groups:
             rows.append([label, "", ""] + [self._accuracy(records, m, ids)[0] for m in ms] + [paper_col.get(label)])
         s.tables.append(Table(
