@@ -113,7 +113,6 @@ class Station:
         self._obj_bodies = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in self.body_names])
         self._is_obj_geom = np.isin(m.geom_bodyid, self._obj_bodies)
         self._weld = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}") for ee in self.grasp_bodies}
-        self.grasped: list[str] = []
 
     # ------------------------------------------------------------------ where to act
 
@@ -250,7 +249,6 @@ class Station:
             m.eq_data[eq, 3:6] = d.xmat[b1].reshape(3, 3).T @ (d.xpos[b2] - d.xpos[b1])
             m.eq_data[eq, 6:10] = rel
             d.eq_active[eq] = 1
-            self.grasped.append(ee)
 
     def _release(self) -> None:
         for eq in self._weld.values():
