@@ -112,10 +112,10 @@ def table_blend(pixels: np.ndarray, table: np.ndarray) -> Blend:
 def representative_colour(pixels: np.ndarray, table: np.ndarray, interior: np.ndarray) -> np.ndarray:
     """One sRGB colour for an object's pixels (N × 3 uint8; ``table``: the empty table at them).
 
-    Away from its outline, the better-lit half: side walls and self-shadow darken
-    part of an object, and its top faces, lit from above, show the colour it is
-    called by. A thin thing has no inside; there its pixels least mixed with the
-    table at its edges are used.
+    Away from its outline, the best-lit quarter: walls, slopes and self-shadow
+    darken much of an object, and the faces turned to the light show the colour
+    it is called by. A thin thing has no inside; there its pixels least mixed with
+    the table at its edges are used.
     """
     px = np.asarray(pixels, float).reshape(-1, 3)
     if len(px) == 0:
@@ -124,6 +124,6 @@ def representative_colour(pixels: np.ndarray, table: np.ndarray, interior: np.nd
     if interior.sum() >= 20:
         px = px[interior]
         lum = px @ np.array([0.299, 0.587, 0.114])
-        return np.median(px[lum >= np.percentile(lum, 40)], axis=0)
+        return np.median(px[lum >= np.percentile(lum, 75)], axis=0)
     change = np.linalg.norm(px - np.asarray(table, float).reshape(-1, 3), axis=1)
     return np.median(px[change >= np.percentile(change, 50)], axis=0)

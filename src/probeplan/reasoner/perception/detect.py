@@ -24,7 +24,7 @@ from ...model import Dimension, ProbeplanError
 from . import geometry as geo
 from .colors import Blend, Palette, default_palette, representative_colour, table_blend
 from .naming import Footprint, Measurements, dimension_and_shape, measure_footprint
-from .segment import Difference, SegmentParams, components, difference, fill_holes_smaller_than
+from .segment import SegmentParams, components, difference, fill_holes_smaller_than, split_by_colour
 
 
 @dataclass(frozen=True)
@@ -35,13 +35,18 @@ class PerceptionParams:
     max_glint_hole: float = 4e-4      # m²: holes up to this size in a top-view region are glints, not holes
     grid_res: float = 0.001           # m per cell of the footprint rasters
     h_max: float = 0.40               # m: the tallest object looked for
-    flat_profile: float = 0.70        # share of the side profile at the top height: a flat top
-    tapered_profile: float = 0.65     # mean side profile (share of the height) at most this …
-    tapered_flat: float = 0.30        # … and a flat share at most this: tapering to a point
+    min_profile_height: float = 0.004  # m: objects whose flat fit is lower are taken as flat (sheets, rods)
+    profile_margin: float = 0.01      # a tapering or domed solid must match the side view this much better than a flat one
     max_profile_aspect: float = 2.5   # footprints longer than this × their width are not cones, pyramids or spheres
 
 
-_PROFILE_BIN = 0.002   # m: width of the side-profile bins
+# Colour evidence in the side view compares chromaticity (shading-invariant: the side view sees walls
+# the top view does not, in darker shades of the same colour) and a little lightness; how close a match
+# must be, and by how much it must beat the next object's colour. Near-black pixels have no reliable
+# chromaticity and give no colour evidence.
+_COLOUR_MATCH = 10.0
+_COLOUR_MARGIN = 8.0
+_DARK = 60.0      # R + G + B below this: too dark for chromaticity
 
 Box = tuple[int, int, int, int]   # x0, y0, x1, y1 in pixels (x1, y1 exclusive)
 
@@ -118,12 +123,10 @@ class _Candidate:
     owned: np.ndarray = None           # side pixels (roi) that show it
     others: np.ndarray = None          # side pixels (roi) that show other objects
     height: float = 0.0
-    flat_height: float = 0.0           # the best flat-topped fit (whatever the profile turns out to be)
-    flat_footprint: np.ndarray = None
     profile: str = "flat"
-    flat_fraction: float = 1.0
-    mean_profile: float = 1.0
+    fit: dict = field(default_factory=dict)   # profile → how well that solid matches the side view (Dice)
     depth: float = 0.0                 # side-camera depth of its centroid
+    colour_feat: np.ndarray = None     # its colour in the top view (see colour_features)
 
     @property
     def centroid_xy(self) -> np.ndarray:
@@ -137,7 +140,8 @@ def _px_per_m2(cam: CameraModel, z: float) -> float:
     """Image pixels per square metre of the plane ``z`` around the image centre."""
     c = np.array([cam.width / 2, cam.height / 2])
     p = geo.plane_points(cam, np.array([c, c + [10, 0], c + [0, 10]]), z)
-    a = abs(np.cross(p[1, :2] - p[0, :2], p[2, :2] - p[0, :2]))
+    (ax, ay), (bx, by) = p[1, :2] - p[0, :2], p[2, :2] - p[0, :2]
+    a = abs(ax * by - ay * bx)
     return 100.0 / max(a, 1e-12)
 
 
@@ -166,13 +170,14 @@ def detect(views: Views, background: Views, params: PerceptionParams = Perceptio
     top_fg = fill_holes_smaller_than(top_diff.foreground(params.segment), int(params.max_glint_hole * density))
     side_fg = side_diff.foreground(params.segment)
 
-    cands = [_candidate(m, top_cam, tz, params) for m in _top_regions(top_fg, density, params)]
+    cands = [_candidate(m, top_cam, tz, params) for m in _top_regions(top_fg, views.top, density, params)]
     cands = [c for c in cands if c is not None]
     if not cands:
         return []
 
     for c in cands:
         c.depth = float(geo.camera_depth(side_cam, np.append(c.centroid_xy, tz))[0])
+        c.colour_feat = colour_features(np.median(views.top[c.top_mask], axis=0))
     # Two passes: the first shares side pixels out with models built from the footprints as seen
     # from above (walls included), the second with the footprints and heights the first one fitted.
     for fitted in (False, True):
@@ -191,12 +196,15 @@ def detect(views: Views, background: Views, params: PerceptionParams = Perceptio
     return objects
 
 
-def _top_regions(top_fg: np.ndarray, density: float, params: PerceptionParams) -> list[np.ndarray]:
+def _top_regions(top_fg: np.ndarray, top_img: np.ndarray, density: float, params: PerceptionParams) -> list[np.ndarray]:
+    """One region of the top view per object: connected regions, split where they hold two colours."""
+    min_px = max(int(params.min_area * density), 4)
     out = []
-    for m in components(top_fg, max(int(params.min_area * density), 4)):
-        dist = cv2.distanceTransform(m.astype(np.uint8), cv2.DIST_L2, 3)
-        if 2.0 * dist.max() >= params.min_thickness_px:
-            out.append(m)
+    for region in components(top_fg, min_px):
+        for m in split_by_colour(region, top_img, min_px):
+            dist = cv2.distanceTransform(m.astype(np.uint8), cv2.DIST_L2, 3)
+            if np.count_nonzero(m) >= min_px and 2.0 * dist.max() >= params.min_thickness_px:
+                out.append(m)
     return out
 
 
@@ -239,8 +247,8 @@ def _upper_height(c: _Candidate, cam: CameraModel, tz: float, side_fg: np.ndarra
     for h in np.arange(0.004, h_max + 1e-9, 0.01):
         sil = geo.prism_silhouette(cam, c.outline, tz, float(h), roi, convex=c.convex)
         band = sil & ~prev
-        n = band.sum()
-        if n and (band & fg).sum() >= max(1, 0.05 * n):
+        n = np.count_nonzero(band)
+        if n and np.count_nonzero(band & fg) >= max(1, 0.05 * n):
             last, empty = float(h), 0
         elif n:
             empty += 1
@@ -250,33 +258,77 @@ def _upper_height(c: _Candidate, cam: CameraModel, tz: float, side_fg: np.ndarra
     return min(h_max, last + 0.012)
 
 
-def _seeds(cands: list[_Candidate], side_fg: np.ndarray) -> np.ndarray:
-    """Watershed markers from each object's base as the side camera sees it, where no nearer object may hide it."""
+def colour_features(rgb: np.ndarray) -> np.ndarray:
+    """Per pixel (… × 3 sRGB): chromaticity r, g (× 100), lightness (× 0.15, 0–255 scale) and R + G + B."""
+    x = np.asarray(rgb, np.float32)
+    total = x.sum(-1)
+    out = np.empty(x.shape[:-1] + (4,), np.float32)
+    out[..., 0] = 100.0 * x[..., 0] / (total + 1.0)
+    out[..., 1] = 100.0 * x[..., 1] / (total + 1.0)
+    out[..., 2] = 0.15 * total / 3.0
+    out[..., 3] = total
+    return out
+
+
+def _seeds(cands: list[_Candidate], side_fg: np.ndarray, side_feat: np.ndarray) -> np.ndarray:
+    """Watershed markers: side pixels that surely show one object.
+
+    Two kinds of evidence: where its base stands (as seen from the side, where no nearer object
+    may hide it), and its colour as the top view saw it (a pixel inside the reach of several
+    objects whose colour clearly matches one of them). Each vetoes the other when they disagree;
+    for objects of one colour, only the first speaks.
+    """
     H, W = side_fg.shape
-    full_cover = []
-    for c in cands:
-        full_cover.append((c.roi.paste((H, W), c.cover == 0), c.roi.paste((H, W), c.cover < len(c.levels))))
+    # Work inside the box that holds every object's region: the rest of the image has no seeds.
+    box = geo.Roi(min(c.roi.x0 for c in cands), min(c.roi.y0 for c in cands),
+                  max(c.roi.x1 for c in cands), max(c.roi.y1 for c in cands))
+    fg = box.crop(side_fg)
+    feat = box.crop(side_feat)
+    shape = box.shape
+
+    def in_box(c: _Candidate, mask: np.ndarray) -> np.ndarray:
+        out = np.zeros(shape, bool)
+        out[c.roi.y0 - box.y0:c.roi.y1 - box.y0, c.roi.x0 - box.x0:c.roi.x1 - box.x0] = mask
+        return out
+
+    base = [in_box(c, c.cover == 0) for c in cands]
+    reach = [in_box(c, c.cover < len(c.levels)) & fg for c in cands]
+    dist = np.full((len(cands),) + shape, np.inf, np.float32)
+    bright = feat[..., 3] >= _DARK
+    for i, c in enumerate(cands):
+        if c.colour_feat[3] < _DARK:
+            continue
+        ok = reach[i] & bright
+        dist[i][ok] = np.linalg.norm(feat[ok][:, :3] - c.colour_feat[:3], axis=-1)
+    if len(cands) > 1:
+        two = np.partition(dist, 1, axis=0)
+        best, second = two[0], two[1]
+    else:
+        best, second = dist[0], np.full(shape, np.inf, np.float32)
+    owner = np.argmin(dist, axis=0)
+    with np.errstate(invalid="ignore"):
+        clear = (best < _COLOUR_MATCH) & ((second - best > _COLOUR_MARGIN) | np.isinf(second))
+
     order = np.argsort([c.depth for c in cands])   # nearest the side camera first
     erode = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (3, 3))
-    markers = np.zeros((H, W), np.int32)
-    claimed = np.zeros((H, W), np.int32)
+    claimed = np.zeros(shape, np.int32)
+    hidden = np.zeros(shape, bool)
     seeds = []
-    for rank, i in enumerate(order):
-        base_i, reach_i = full_cover[i]
-        hidden = np.zeros((H, W), bool)
-        for j in order[:rank]:
-            hidden |= full_cover[j][1]
-        s = side_fg & base_i & ~hidden
-        if s.sum() < 4:
-            s = side_fg & reach_i & ~hidden
-        if s.sum() < 4:
-            s = side_fg & base_i
+    for i in order:
+        s = fg & base[i] & ~hidden
+        if np.count_nonzero(s) < 4:
+            s = reach[i] & ~hidden
+        s &= ~(clear & (owner != i))                      # colour says it is another object
+        s |= clear & (owner == i)                         # colour says it is this one
         eroded = cv2.erode(s.astype(np.uint8), erode).astype(bool)
-        s = eroded if eroded.sum() >= 4 else s
+        s = eroded if np.count_nonzero(eroded) >= 4 else s
         seeds.append((i, s))
         claimed += s
+        hidden |= reach[i]                                # what this one may hide from those behind it
+    markers = np.zeros((H, W), np.int32)
+    inner = box.crop(markers)
     for i, s in seeds:
-        markers[s & (claimed == 1)] = 2 + i
+        inner[s & (claimed == 1)] = 2 + i
     return markers
 
 
@@ -286,13 +338,10 @@ def _painted(cands: list[_Candidate], side_fg: np.ndarray, cam: CameraModel, tz:
     markers = np.zeros((H, W), np.int32)
     for i in np.argsort([-c.depth for c in cands]):
         c = cands[i]
-        # The flat-topped fit, whatever the profile: it covers a cone or a sphere too, and claiming a little
-        # of the space beside a nearer object's top only hides pixels of the farther one, which its own fit
-        # then leaves out of account.
-        outline = geo.footprint_outline(c.flat_footprint, c.grid, convex=c.convex)
+        outline = geo.footprint_outline(c.footprint, c.grid, convex=c.convex or c.profile != "flat")
         if len(outline) < 3:
             continue
-        sil = geo.prism_silhouette(cam, outline, tz, c.flat_height, c.roi, convex=c.convex)
+        sil = geo.solid_silhouette(cam, outline, tz, c.height, c.roi, c.profile, convex=c.convex or c.profile != "flat")
         region = c.roi.crop(markers)
         region[sil & c.roi.crop(side_fg)] = 2 + int(i)
     return markers
@@ -308,7 +357,7 @@ def _share_side_pixels(cands: list[_Candidate], side_img: np.ndarray, side_fg: n
     """
     H, W = side_fg.shape
     erode = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (3, 3))
-    markers = _seeds(cands, side_fg)
+    markers = _seeds(cands, side_fg, colour_features(side_img))
     if fitted:
         painted = _painted(cands, side_fg, cam, tz)
         markers = np.where(painted > 0, painted, markers)
@@ -337,33 +386,46 @@ def _walls_removed(c: _Candidate, cam: CameraModel, tz: float, h: float) -> np.n
     if h < 0.003:
         return c.base
     fp = c.base & c.grid.rectify(c.top_mask, cam, tz + h)
-    return fp if fp.sum() >= 0.25 * c.base.sum() else c.base
+    return fp if np.count_nonzero(fp) >= 0.25 * np.count_nonzero(c.base) else c.base
 
 
-def _prism_fit(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float) -> tuple[float, np.ndarray]:
-    """The height (and footprint) whose extruded footprint best matches the pixels the object owns in the side view.
+def _model_footprint(c: _Candidate, cam: CameraModel, tz: float, profile: str, h: float) -> np.ndarray:
+    """The footprint the top view implies for a solid of this profile and height."""
+    if profile == "flat":
+        return _walls_removed(c, cam, tz, h)
+    if profile == "rounded" and h >= 0.003:
+        # The top camera sees a sphere's outline at its widest, half-way up.
+        mid = c.grid.rectify(c.top_mask, cam, tz + h / 2)
+        return mid if np.count_nonzero(mid) >= 0.25 * np.count_nonzero(c.base) else c.base
+    return c.base   # a cone or pyramid is seen from above as its base
+
+
+def _fit_model(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float,
+               profile: str) -> tuple[float, float, np.ndarray]:
+    """(height, overlap, footprint) of the solid of this profile that best matches the object's side pixels.
 
     Pixels other objects own are left out of the comparison: they may hide part of this one.
     """
     own = c.owned
     free = ~c.others
     near = np.ones((3, 3), np.uint8)
-    own_near = cv2.dilate(own.astype(np.uint8), near).astype(bool)
-    n_own = int(own.sum())
+    own_near = cv2.dilate(own.view(np.uint8), near).view(bool)
+    n_own = np.count_nonzero(own)
+    convex = c.convex or profile != "flat"
 
     def score(h: float) -> tuple[float, float, np.ndarray]:
-        """(Dice overlap forgiving one pixel, exact Dice overlap, footprint) of the prism of height ``h``."""
-        fp = _walls_removed(c, top_cam, tz, h)
-        outline = geo.footprint_outline(fp, c.grid, convex=c.convex)
+        """(Dice overlap forgiving one pixel, exact Dice overlap, footprint) of the solid of height ``h``."""
+        fp = _model_footprint(c, top_cam, tz, profile, h)
+        outline = geo.footprint_outline(fp, c.grid, convex=convex)
         if len(outline) < 3:
             return -1.0, -1.0, fp
-        sil = geo.prism_silhouette(side_cam, outline, tz, h, c.roi, convex=c.convex) & free
-        sil_near = cv2.dilate(sil.astype(np.uint8), near).astype(bool)
-        total = int(sil.sum()) + n_own
+        sil = geo.solid_silhouette(side_cam, outline, tz, h, c.roi, profile, convex=convex) & free
+        sil_near = cv2.dilate(sil.view(np.uint8), near).view(bool)
+        total = np.count_nonzero(sil) + n_own
         if not total:
             return 0.0, 0.0, fp
-        return (float((sil & own_near).sum() + (own & sil_near).sum()) / total,
-                2.0 * float((sil & own).sum()) / total, fp)
+        return ((np.count_nonzero(sil & own_near) + np.count_nonzero(own & sil_near)) / total,
+                2.0 * np.count_nonzero(sil & own) / total, fp)
 
     # Coarse choice with the forgiving overlap: a thin thing is only a pixel or two wide, and a pixel of
     # misregistration between the views must not read as height. Where heights explain the view about
@@ -373,72 +435,41 @@ def _prism_fit(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: f
     best = max(v[0] for v in coarse.values())
     h0 = min(h for h, v in coarse.items() if v[0] >= best - 0.01 * max(best, 1e-6))
     # Then the exact overlap, within a step either side.
-    fine = {h: coarse[h] for h in coarse if abs(h - h0) <= 0.004 + 1e-9}
+    fine = {h: v for h, v in coarse.items() if abs(h - h0) <= 0.004 + 1e-9}
     for h in np.arange(max(0.0, h0 - 0.004), h0 + 0.0045, 0.001):
-        fine.setdefault(round(float(h), 4), None)
-    fine = {h: v if v is not None else score(h) for h, v in fine.items()}
+        key = round(float(h), 4)
+        if key not in fine:
+            fine[key] = score(key)
     h = max(sorted(fine), key=lambda k: fine[k][1])
-    return h, fine[h][2]
+    return h, fine[h][1], fine[h][2]
 
 
 def _fit(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float, params: PerceptionParams) -> None:
-    """Height, side profile and footprint of one object from the pixels it owns in the side view."""
+    """Height, side profile and footprint of one object: the best of a flat-topped, a tapering and a domed solid.
+
+    Only flat tops are tried for objects too low for a profile to mean anything, for footprints that
+    are not convex (a solid of the other profiles has a convex outline) and for long thin ones.
+    """
+    c.fit = {}
     if not c.owned.any():
-        c.height, c.profile, c.flat_fraction, c.mean_profile = 0.0, "flat", 1.0, 1.0
-        c.footprint = c.flat_footprint = c.base
+        c.height, c.profile, c.footprint = 0.0, "flat", c.base
         return
-    h_flat, fp_flat = _prism_fit(c, top_cam, side_cam, tz)
-    c.flat_height, c.flat_footprint = h_flat, fp_flat
-    c.footprint, c.height, c.profile, c.flat_fraction, c.mean_profile = fp_flat, h_flat, "flat", 1.0, 1.0
-    (_, _), (w, l), _ = cv2.minAreaRect(np.column_stack(np.nonzero(fp_flat)).astype(np.float32))
-    if h_flat < 0.015 or max(w, l) > params.max_profile_aspect * max(min(w, l), 1.0):
-        return   # too low for a profile to mean anything, or too long and thin to have a point or a crown
-    # Side profile: along the object's width as the side camera sees it, the least height of the fitted
-    # prism that reaches the object's highest pixel. A prism reaches its full height all across, a cone
-    # only in the middle, a sphere in a rounded arc.
-    outline = geo.footprint_outline(fp_flat, c.grid, convex=c.convex)
-    lv = c.levels
-    cover = geo.cover_index(side_cam, outline, tz, lv, c.roi, convex=c.convex)
-    inside = c.owned & (cover < len(lv))
-    if inside.sum() < 20:
+    h, score, fp = _fit_model(c, top_cam, side_cam, tz, "flat")
+    c.height, c.profile, c.footprint, c.fit["flat"] = h, "flat", fp, score
+    (_, _), (w, l), _ = cv2.minAreaRect(np.column_stack(np.nonzero(fp)).astype(np.float32))
+    if h < params.min_profile_height or not c.convex or max(w, l) > params.max_profile_aspect * max(min(w, l), 1.0):
         return
-    lateral = geo.lateral_coordinate(side_cam, c.roi, c.centroid_xy)
-    lo = float(lateral[inside].min())
-    bins = np.floor((lateral - lo) / _PROFILE_BIN).astype(int)
-    level = lv[np.minimum(cover, len(lv) - 1)]
-    n_bins = int(bins[inside].max()) + 1
-    col_top = np.full(n_bins, -1.0)
-    np.maximum.at(col_top, bins[inside], level[inside])
-    # Where another object hides the top of the fitted prism, the profile cannot be seen: skip those bins.
-    tol = max(0.08, 0.004 / max(h_flat, 1e-3))
-    hidden = c.others & (cover < len(lv)) & (level >= (1 - tol) * h_flat) & (level <= h_flat + 1e-9)
-    hb = bins[hidden]
-    hb = hb[(hb >= 0) & (hb < n_bins)]
-    col_top[hb] = -1.0
-    cols = col_top[col_top >= 0]
-    if len(cols) < 5:
-        return
-    h_ref = max(float(np.sort(cols)[::-1][min(1, len(cols) - 1)]), 1e-3)   # the second-highest: one stray is ignored
-    p = cols / h_ref
-    c.flat_fraction = float(np.mean(p >= 1 - tol))
-    c.mean_profile = float(np.mean(np.minimum(p, 1.0)))
-    if c.flat_fraction >= params.flat_profile:
-        return
-    tapered = c.mean_profile <= params.tapered_profile and c.flat_fraction <= params.tapered_flat
-    c.profile = "tapered" if tapered else "rounded"
-    # A point or a crown: its height is where the rays through its highest pixels pass its vertical axis.
-    z = np.sort(geo.ray_height_at_axis(side_cam, c.roi, c.centroid_xy, tz)[c.owned])[::-1]
-    c.height = float(max(h_flat, z[min(max(2, int(0.003 * len(z))), len(z) - 1)]))
-    if c.profile == "rounded":
-        mid = c.grid.rectify(c.top_mask, top_cam, tz + c.height / 2)
-        c.footprint = mid if mid.sum() >= 0.25 * c.base.sum() else c.base
-    else:
-        c.footprint = c.base
+    for profile in ("tapered", "rounded"):
+        h, score, fp = _fit_model(c, top_cam, side_cam, tz, profile)
+        c.fit[profile] = score
+        # Another profile must explain the view clearly better than the simplest one.
+        if score > c.fit[c.profile] + params.profile_margin * (c.profile == "flat"):
+            c.height, c.profile, c.footprint = h, profile, fp
 
 
 def _describe(c: _Candidate, views: Views, background: Views, palette: Palette) -> DetectedObject:
     fp: Footprint = measure_footprint(c.footprint, c.grid.res, (c.grid.x0, c.grid.y0))
-    m = Measurements(fp, c.height, c.profile, c.flat_fraction, c.mean_profile)
+    m = Measurements(fp, c.height, c.profile, {k: round(v, 4) for k, v in c.fit.items()})
     dim, shape = dimension_and_shape(m)
     inner = cv2.erode(c.top_mask.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
     rgb = representative_colour(views.top[c.top_mask], background.top[c.top_mask], inner[c.top_mask])

@@ -192,40 +192,35 @@ def cover_index(cam: CameraModel, outline: np.ndarray, table_z: float, levels: n
     return idx
 
 
-def ray_height_at_axis(cam: CameraModel, roi: Roi, axis_xy: np.ndarray, table_z: float) -> np.ndarray:
-    """Height above the table at which each pixel's ray passes closest to the vertical axis through ``axis_xy``.
+#: Side profiles a solid can have: how its cross-section shrinks with height t = z / h (0 at the table, 1 at the top).
+PROFILES = ("flat", "tapered", "rounded")
+_SLICES = np.linspace(0.0, 1.0, 9)
 
-    Where a cone's apex or a sphere's crown is seen, this is that point's height.
+
+def _taper(profile: str, t: np.ndarray) -> np.ndarray:
+    if profile == "tapered":      # to a point: cones and pyramids
+        return 1.0 - t
+    if profile == "rounded":      # widest half-way up, closing at top and bottom: spheres
+        return np.sqrt(np.clip(1.0 - (2.0 * t - 1.0) ** 2, 0.0, 1.0))
+    return np.ones_like(t)        # flat: prisms
+
+
+def solid_silhouette(cam: CameraModel, outline: np.ndarray, table_z: float, h: float, roi: Roi, profile: str,
+                     convex: bool = True) -> np.ndarray:
+    """Mask (in ``roi``) of a solid of height ``h`` whose cross-sections are ``outline`` scaled by its profile.
+
+    ``flat`` is the footprint extruded (any outline); ``tapered`` and ``rounded`` shrink the
+    (convex) outline about its centre towards the top, as cones, pyramids and spheres do.
     """
-    ys, xs = np.mgrid[roi.y0:roi.y1, roi.x0:roi.x1]
-    uv = np.column_stack([xs.ravel() + 0.5, ys.ravel() + 0.5])
-    T = np.asarray(cam.world_to_camera, float)
-    R, t = T[:3, :3], T[:3, 3]
-    rays = np.linalg.solve(np.asarray(cam.K, float), np.column_stack([uv, np.ones(len(uv))]).T).T @ R
-    c = -R.T @ t
-    dxy = rays[:, :2]
-    s = ((np.asarray(axis_xy, float) - c[:2]) @ dxy.T) / np.maximum((dxy * dxy).sum(1), 1e-12)
-    z = c[2] + s * rays[:, 2] - table_z
-    return z.reshape(roi.shape)
-
-
-def lateral_coordinate(cam: CameraModel, roi: Roi, axis_xy: np.ndarray) -> np.ndarray:
-    """Sideways world position (metres) of each roi pixel, on the vertical plane through ``axis_xy`` facing the camera.
-
-    World verticals stay vertical in this coordinate even where perspective tilts them in
-    the image, so grouping pixels by it groups them by the vertical line they lie on.
-    """
-    ys, xs = np.mgrid[roi.y0:roi.y1, roi.x0:roi.x1]
-    uv = np.column_stack([xs.ravel() + 0.5, ys.ravel() + 0.5])
-    T = np.asarray(cam.world_to_camera, float)
-    R, t = T[:3, :3], T[:3, 3]
-    rays = np.linalg.solve(np.asarray(cam.K, float), np.column_stack([uv, np.ones(len(uv))]).T).T @ R
-    c = -R.T @ t
-    axis = np.append(np.asarray(axis_xy, float), 0.0)
-    n = axis - c
-    n[2] = 0.0
-    n /= max(np.linalg.norm(n), 1e-12)
-    e = np.array([-n[1], n[0], 0.0])
-    s = (n @ (axis - c)) / np.where(np.abs(rays @ n) < 1e-12, 1e-12, rays @ n)
-    pts = c + s[:, None] * rays
-    return ((pts - axis) @ e).reshape(roi.shape)
+    if profile == "flat" or h <= 0:
+        return prism_silhouette(cam, outline, table_z, h, roi, convex=convex)
+    centre = outline.mean(0)
+    k = _taper(profile, _SLICES)
+    pts = np.empty((len(_SLICES), len(outline), 3))
+    pts[:, :, :2] = centre + k[:, None, None] * (outline - centre)[None, :, :]
+    pts[:, :, 2] = table_z + h * _SLICES[:, None]
+    uv = cam.project(pts.reshape(-1, 3)) - np.array([roi.x0, roi.y0]) - PIXEL_CENTRE
+    canvas = np.zeros(roi.shape, np.uint8)
+    hull = cv2.convexHull(np.round(uv * 16).astype(np.int32))
+    cv2.fillConvexPoly(canvas, hull, 1, shift=4)
+    return canvas.astype(bool)

@@ -10,15 +10,15 @@ Dimension (what the definitions say, made measurable):
 * **3D** — everything else.
 
 Shape comes from the footprint seen from above (round, rectangular, triangular,
-other polygon, or with a hole) and, for 3D objects, from the side profile:
-``flat`` (a flat top at one height: prisms), ``tapered`` (rising to a point:
-cones and pyramids) or ``rounded`` (highest in the middle and falling off
-smoothly: spheres).
+other polygon, or with a hole) and, for 3D objects, from the side profile, i.e.
+which solid explains the side view best: ``flat`` (the footprint extruded:
+prisms), ``tapered`` (shrinking to a point: cones and pyramids) or ``rounded``
+(widest half-way up: spheres).
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import cv2
 import numpy as np
@@ -136,9 +136,8 @@ class Measurements:
 
     footprint: Footprint
     height: float
-    profile: str             # flat · tapered · rounded
-    flat_fraction: float     # share of the side profile within a few percent of the top
-    mean_profile: float      # mean of the side profile, as a share of the height
+    profile: str             # flat · tapered · rounded: the solid that best matches the side view
+    fit: dict[str, float] = field(default_factory=dict)   # profile → its overlap with the side view (Dice)
 
     def to_dict(self) -> dict:
         d = asdict(self)
