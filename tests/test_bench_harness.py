@@ -192,3 +192,12 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
     assert p.returncode == 2, p.stderr
     assert message in p.stderr
     assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_bench_all_skips_benchmarks_none_of_whose_methods_were_asked_for(tmp_path):
+    res = run_sweep(["arith", "planning"], SweepOptions(trials=1, methods=("square",)), tmp_path, progress=False,
+                    skip_unavailable=True)
+    arith, planning = res.runs
+    assert arith.ran == 3 and not planning.trials
+    assert "none of the methods asked for" in planning.skipped_reason
+    assert "Not run: none of the methods asked for" in (tmp_path / "report.md").read_text()

@@ -5,8 +5,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import pytest
-
 from probeplan.bench import stages
 from probeplan.bench.benchmark import SweepOptions
 from probeplan.bench.detection import detection_rates

@@ -58,7 +58,7 @@ def test_offline_planner_sweep_is_valid_and_optimal_at_round_0(tmp_path):
 
 @pytest.fixture(scope="module")
 def local_ray():
-    ray = pytest.importorskip("ray")
+    import ray  # a test dependency: a missing Ray must fail here, not skip
     ray.init(num_cpus=2, include_dashboard=False)
     yield ray
     ray.shutdown()

@@ -145,6 +145,11 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
     runs: list[BenchmarkRun] = []
     for name in names:
         bench = get_benchmark(name)
+        known = set(bench.offline_methods + bench.llm_methods)
+        if skip_unavailable and opts.methods and not known & set(opts.methods):
+            runs.append(BenchmarkRun(bench, [], skipped_reason="none of the methods asked for is one of its own "
+                                                                f"({', '.join(sorted(known))})"))
+            continue
         trials = bench.trials(opts)            # checks the methods and cases first
         reason = bench.unavailable(opts)
         if reason and not skip_unavailable:
