@@ -28,11 +28,12 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e '.[test]'
 	@touch $(STAMP)
 
-# For now: plan paper instance 15 (the appendix example), write its paper-style script and PDDL to
-# out/demo, and run the script through the sandboxed validator.
+# The whole method on paper instance 15: find, name and probe the six objects, plan, validate, report.
+# The knowledge base lives inside out/demo and is started afresh, so every `make demo` probes all six
+# objects and gives the same result whatever the user's own knowledge base holds.
 demo: setup
-	$(VENV)/bin/probeplan plan --instance 15 --out out/demo
-	$(VENV)/bin/probeplan validate out/demo/plan.py --goal out/demo/goal.md
+	rm -rf out/demo
+	$(VENV)/bin/probeplan run --instance 15 --kb out/demo/kb.sqlite --out out/demo
 
 test: setup
 	@$(PY) -m pytest -q; rc=$$?; \
