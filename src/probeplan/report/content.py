@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from ..model import CONSTRAINTS, PROPERTY_MEANINGS, Property
-from .blocks import Block, Bullets, Code, Details, Figure, Figures, Heading, Para, Table
+from .blocks import Block, Bullets, Code, Columns, Details, Figure, Figures, Heading, Nav, Para, Table
 
 _STAGE_WORDS = {
     "naming": {"offline": "measured colour, dimension and shape (offline)", "llm": "language model"},
@@ -21,7 +21,13 @@ _STAGE_WORDS = {
                 "image+name": "language model, before image and a label", "robot": "language model, robot's three images",
                 "robot+tree": "language model, following the decision tree"},
     "domain": {"offline": "compiled from the properties and constraints (offline)", "llm": "written by the language model"},
+    "planner": {"llm": "the language model writes the plan as Python", "fast-downward": "Fast Downward, classical planner",
+                "fast-downward-opt": "Fast Downward, optimal search"},
 }
+_UNITS = {"_n": " (N)", "_m": " (m)", "_s": " (s)", "_m2": " (m²)"}
+_SECTIONS = [("scene", "1. Scene"), ("properties", "2. Properties"), ("probes", "3. Probes"),
+             ("domain", "4. Domain and instance"), ("plan", "5. Plan"), ("validation", "6. Validation"),
+             ("costs", "7. Time and model use")]
 _PHASE_WORDS = {"before": "before the action", "during": "during the action", "after": "after the robot let go"}
 _ACTION_WORDS = {"bend": "bent it", "fold": "folded it", "push": "pushed down on it"}
 _TIMING_WORDS = {
@@ -56,6 +62,22 @@ def _flatten(d: dict, prefix: str = "") -> list[tuple[str, Any]]:
     return rows
 
 
+def _label(key: str) -> str:
+    """``peak_force_n`` → ``peak force (N)``."""
+    for suffix, unit in sorted(_UNITS.items(), key=lambda kv: -len(kv[0])):
+        if key.endswith(suffix):
+            return key[: -len(suffix)].replace("_", " ") + unit
+    return key.replace("_", " ")
+
+
+def _rel(path: str, run: dict) -> str:
+    p, out = Path(path), Path(run.get("out", "."))
+    try:
+        return str(p.relative_to(out))
+    except ValueError:
+        return str(p)
+
+
 def _words(props: list[str]) -> str:
     return ", ".join(Property(p).word for p in props) if props else "—"
 
@@ -68,9 +90,10 @@ def _summary(run: dict) -> list[Block]:
     title = f"probeplan run: {scene['source']} (seed {scene['seed']})"
     val = run["validation"]
     if run["success"]:
+        rounds = ("with no replanning" if run["replans"] == 0 else
+                  f"after {run['replans']} replanning round{'s' if run['replans'] != 1 else ''}")
         verdict = (f"The plan was found and validated: {run['plan_length']} steps "
-                   f"(the shortest possible is {run['optimal_length']}), after {run['replans']} replanning "
-                   f"round{'s' if run['replans'] != 1 else ''}.")
+                   f"(the shortest possible is {run['optimal_length']}), {rounds}.")
         tone = "ok"
     else:
         why = val["semantic_errors"][:1] or [val["syntax_error"] or val["runtime_error"] or val["blocked"]
@@ -96,10 +119,10 @@ def _summary(run: dict) -> list[Block]:
     rows = [["naming", st["naming"], _STAGE_WORDS["naming"].get(st["naming"], "")],
             ["probing", st["probing"], _STAGE_WORDS["probing"].get(st["probing"], "")],
             ["domain", st["domain"], _STAGE_WORDS["domain"].get(st["domain"], "")],
-            ["planner", st["planner"], run["planner"]],
+            ["planner", st["planner"], _STAGE_WORDS["planner"].get(st["planner"], run["planner"])],
             ["language model", st["llm"], "" if st["llm"] == "offline" else "one model for every model stage"],
             ["knowledge base", run["kb"], ""]]
-    blocks += [Table(["stage", "choice", "what it means"], rows)]
+    blocks += [Nav(_SECTIONS), Table(["stage", "choice", "what it means"], rows)]
     if run["warnings"]:
         blocks += [Heading(3, "Warnings"), Bullets(run["warnings"])]
     return blocks
@@ -145,12 +168,12 @@ def _evidence_line(o: dict) -> str:
     ev = o["evidence"] or {}
     method = ev.get("method", "")
     if o["source"] == "kb":
-        return f"stored earlier{' by ' + method if method else ''}"
-    bits = [f"{ev.get('action', '')} → {method}"]
+        return f"stored earlier{', decided by ' + method if method else ''}"
+    bits = [f"{ev.get('action', '')}, decided by {method}"]
     summary = ev.get("sensing_summary") or {}
     if "peak_force_n" in summary:
         bits.append(f"peak force {summary['peak_force_n']:.3g} N")
-    return "; ".join(b for b in bits if b.strip(" →;"))
+    return "; ".join(bits)
 
 
 def _properties(run: dict) -> list[Block]:
@@ -166,25 +189,57 @@ def _properties(run: dict) -> list[Block]:
             Details("what the five properties mean", [Bullets(meanings)])]
 
 
+_BRANCH_COLUMNS = (("node", "question"), ("measure", "measure"), ("value", "measured"), ("threshold", "threshold"),
+                   ("answer", "answer"))
+
+
+def _decision_path(branch: list) -> Table | None:
+    """The decision tree's path, node by node, when the prober recorded one."""
+    if not branch or not all(isinstance(b, dict) for b in branch):
+        return None
+    cols = [(k, label) for k, label in _BRANCH_COLUMNS if any(k in b for b in branch)]
+    cols += [(k, k.replace("_", " ")) for k in sorted({k for b in branch for k in b}) if k not in dict(cols)]
+    return Table([label for _, label in cols], [[_fmt(b.get(k)) for k, _ in cols] for b in branch])
+
+
 def _evidence_blocks(ev: dict) -> list[Block]:
-    blocks: list[Block] = []
     prober = dict(ev.get("prober") or {})
     reasoning = prober.pop("reasoning", None)
     answers = prober.pop("answers", None)
-    rows = [[k, _fmt(v)] for k, v in _flatten(prober) if not (isinstance(v, str) and len(v) > 160)]
-    long_text = [(k, v) for k, v in _flatten(prober) if isinstance(v, str) and len(v) > 160]
+    summary_text = prober.pop("summary", None)
+    principal = prober.pop("principal_measure", None)
+    path = _decision_path(prober.pop("branch", None) or [])
+    measurements = prober.pop("measurements", None)
+    blocks: list[Block] = []
+    if path is not None:
+        blocks += [Para("The decision tree's path through this probe:"), path]
+    if summary_text and path is None:
+        blocks.append(Para(f"In short: {summary_text}"))
+    if principal:
+        blocks.append(Para(f"Measure of shape used: {principal}."))
+
+    flat = _flatten(prober)
+    rows = [[_label(k), _fmt(v)] for k, v in flat if not (isinstance(v, str) and len(v) > 160)]
+    long_text = [(k, v) for k, v in flat if isinstance(v, str) and len(v) > 160]
+    columns: list[list[Block]] = []
     if rows:
-        blocks += [Para("What the prober measured and compared:"), Table(["measurement", "value"], rows)]
+        what = "recorded" if reasoning or answers else "used"
+        columns.append([Para(f"What the prober {what}:"), Table(["", "value"], rows)])
+    sensing = ev.get("sensing_summary") or {}
+    if sensing:
+        columns.append([Para("What the robot felt (end-effector travel and contact force):"),
+                        Table(["", "value"], [[_label(k), _fmt(v)] for k, v in sensing.items()])])
+    if columns:
+        blocks.append(Columns(columns))
+    if isinstance(measurements, dict) and measurements:
+        blocks.append(Details(f"all {len(measurements)} measurements of this probe",
+                              [Table(["measurement", "value"], [[_label(k), _fmt(v)] for k, v in _flatten(measurements)])]))
     for k, v in long_text:
-        blocks += [Para(f"{k}:"), Code(v)]
+        blocks += [Para(f"{_label(k)}:"), Code(v, wrap=True)]
     if reasoning:
-        blocks += [Para("The model's reasoning:"), Code(str(reasoning))]
+        blocks += [Para("The model's reasoning:"), Code(str(reasoning), wrap=True)]
     if answers:
-        blocks += [Details(f"the model's {len(answers)} raw answer(s)", [Code(str(a)) for a in answers])]
-    summary = ev.get("sensing_summary") or {}
-    if summary:
-        blocks += [Para("What the robot felt (from its end-effector position and contact force):"),
-                   Table(["sensing", "value"], [[k, _fmt(v)] for k, v in summary.items()])]
+        blocks += [Details(f"the model's {len(answers)} raw answer(s)", [Code(str(a), wrap=True) for a in answers])]
     return blocks
 
 
@@ -211,7 +266,7 @@ def _probes(run: dict) -> list[Block]:
                    Details("the same probe from the top camera", [_probe_figures(images, "top")])]
         blocks += _evidence_blocks(ev)
         if ev.get("sensing"):
-            blocks.append(Para(f"Sensing series (CSV, one row per sample): `{ev['sensing']}`"))
+            blocks.append(Para(f"The robot's sensing over time (CSV, one row per sample): `{_rel(ev['sensing'], run)}`"))
     if known:
         blocks += [Heading(3, "Known objects"),
                    Para("These came from the knowledge base with no action. When an earlier run probed them, its "
@@ -268,7 +323,7 @@ def _plan(run: dict) -> list[Block]:
     blocks: list[Block] = [Heading(2, "5. Plan", "plan")]
     if run["plan"]:
         blocks += [Para(f"{run['plan_length']} steps by {run['planner']}:"),
-                   Table(["#", "action", "object"], [[str(i), *s.split(" ", 1)] for i, s in enumerate(run["plan"], 1)])]
+                   Bullets([f"`{s}`" for s in run["plan"]], ordered=True, columns=3 if len(run["plan"]) > 8 else 1)]
     else:
         blocks.append(Para("The planner returned no plan.", "bad"))
     if len(run["rounds"]) > 1:
@@ -303,7 +358,7 @@ def _validation(run: dict) -> list[Block]:
         if not v["goal_reached"]:
             problems.append("goal not reached" + (f": {', '.join(v['unreached'])}" if v["unreached"] else ""))
         blocks += [Para("Not valid.", "bad"), Bullets(problems or ["the script did not succeed"])]
-    blocks += [Para("The script's output:"), Code("\n".join(v["output"]) or "(no output)")]
+    blocks += [Details(f"the script's output ({len(v['output'])} lines)", [Code("\n".join(v["output"]) or "(no output)")])]
     return blocks
 
 
@@ -329,7 +384,9 @@ def _costs(run: dict) -> list[Block]:
         blocks.append(Para("No language model was used."))
     files = run["files"]
     blocks += [Heading(3, "Files"),
-               Bullets([f"{k}: `{v}`" for k, v in files.items() if not k.startswith("round_")])]
+               Para(f"In `{run.get('out', '')}`; the object's probe images and sensing are under `probes/<name>/`."),
+               Bullets([f"{k.replace('_', ' ')}: `{_rel(v, run)}`" for k, v in files.items() if not k.startswith("round_")],
+                       columns=2)]
     return blocks
 
 
