@@ -14,7 +14,8 @@ lightness_weight: 0.5
 transparent:
   min_table_share: 0.2      # a at least this …
   max_table_share: 0.95     # … and at most this (above: the table itself)
-  max_residual: 0.2         # RMS misfit of I = a*B + b, as a share of the RMS of I - B
+  max_residual: 0.025       # RMS misfit of I = a*B + b, as a share of the RMS of I - B (a clear film: 0.00;
+                            # an opaque pink sheet on the magenta table: 0.04-0.12)
 colors:
   black:  [[20, 20, 20], [45, 45, 45]]
   gray:   [[110, 110, 110], [150, 150, 150], [185, 185, 185]]

@@ -248,7 +248,8 @@ def _upper_height(c: _Candidate, cam: CameraModel, tz: float, side_fg: np.ndarra
         sil = geo.prism_silhouette(cam, c.outline, tz, float(h), roi, convex=c.convex)
         band = sil & ~prev
         n = np.count_nonzero(band)
-        if n and np.count_nonzero(band & fg) >= max(1, 0.05 * n):
+        # Near a cone's apex or a sphere's crown only a sliver of the band is filled: any sliver counts.
+        if n and np.count_nonzero(band & fg) >= max(3, 0.01 * n):
             last, empty = float(h), 0
         elif n:
             empty += 1
@@ -394,9 +395,25 @@ def _model_footprint(c: _Candidate, cam: CameraModel, tz: float, profile: str, h
     if profile == "flat":
         return _walls_removed(c, cam, tz, h)
     if profile == "rounded" and h >= 0.003:
-        # The top camera sees a sphere's outline at its widest, half-way up.
+        # The top camera sees a sphere's outline at its widest, half-way up, but stretched by 1 / cos θ
+        # away from the camera's axis (θ: the angle of its line of sight from the vertical): undo that.
         mid = c.grid.rectify(c.top_mask, cam, tz + h / 2)
-        return mid if np.count_nonzero(mid) >= 0.25 * np.count_nonzero(c.base) else c.base
+        if np.count_nonzero(mid) < 0.25 * np.count_nonzero(c.base):
+            return c.base
+        ys, xs = np.nonzero(mid)
+        centre = np.array([xs.mean(), ys.mean()])
+        eye = geo.camera_centre(cam)
+        world = c.grid.world(centre[None, :])[0]
+        away = world - eye[:2]
+        dist = float(np.linalg.norm(away))
+        if dist < 1e-6:
+            return mid
+        u = away / dist
+        cos_t = (eye[2] - tz - h / 2) / float(np.hypot(dist, eye[2] - tz - h / 2))
+        A = np.eye(2) - (1.0 - cos_t) * np.outer(u, u)
+        M = np.hstack([A, (centre - A @ centre)[:, None]])
+        out = cv2.warpAffine(mid.view(np.uint8), M, (mid.shape[1], mid.shape[0]), flags=cv2.INTER_NEAREST)
+        return out.view(bool)
     return c.base   # a cone or pyramid is seen from above as its base
 
 

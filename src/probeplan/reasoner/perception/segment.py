@@ -20,10 +20,11 @@ import numpy as np
 
 @dataclass(frozen=True)
 class SegmentParams:
-    residual: float = 0.06       # |I − kB| / |B| above this: the colour changed
-    darker: float = 0.30         # k below this: darker than any shadow
+    # Measured on the lab's renders: shadows are pure darkenings (residual ≤ 0.004, k ≥ 0.55).
+    # A real camera's noise needs these raised; `probeplan` documents how they were set.
+    residual: float = 0.035      # |I − kB| / |B| above this: the colour changed, not just the light
+    darker: float = 0.35         # k below this: darker than any shadow
     brighter: float = 1.06       # k above this: brighter than the table
-    shadow_residual: float = 0.12  # a darkening with less residual than this may be a shadow
     close_px: int = 3            # closing kernel (joins the rim of faint objects)
 
 
@@ -36,11 +37,10 @@ class Difference:
     delta: np.ndarray      # |I − B| / 255, H × W (plain colour distance)
 
     def foreground(self, p: SegmentParams = SegmentParams()) -> np.ndarray:
-        changed = self.residual > p.residual
+        changed = self.residual > p.residual      # a shadow only scales the table: it never gets here
         darker = self.gain < p.darker
         brighter = self.gain > p.brighter
-        shadow = (self.gain < 1.0) & (self.residual < p.shadow_residual) & ~darker
-        fg = (changed & ~shadow) | darker | brighter
+        fg = changed | darker | brighter
         fg &= self.delta > 0.03          # never call an unchanged pixel an object
         fg = fg.astype(np.uint8)
         if p.close_px > 1:
@@ -93,7 +93,7 @@ def fill_holes_smaller_than(mask: np.ndarray, max_hole_px: int) -> np.ndarray:
 
 
 #: Splitting a region by colour: chromaticity (× 100) clusters this far apart are different objects …
-SPLIT_CHROMA = 8.0
+SPLIT_CHROMA = 16.0
 #: … when each holds at least this share of the region; pixels this dark (R + G + B) have no usable chromaticity.
 SPLIT_SHARE = 0.08
 SPLIT_DARK = 60.0
