@@ -204,3 +204,16 @@ def test_a_replay_cassette_that_runs_out_names_the_stage(tmp_path, capsys):
                                 "--kb", str(tmp_path / "kb.sqlite"), "--quiet")
     lines = [line for line in err.splitlines() if line.strip()]
     assert code == 2 and len(lines) == 1 and "name_objects" in lines[0], err
+
+
+def test_a_scene_file_with_a_repeated_object(tmp_path, capsys):
+    (tmp_path / "scene.yaml").write_text("name: two_blocks\nobjects: [paper_02, paper_02]\n")
+    code, out, err = in_process(capsys, "run", "--scene", str(tmp_path / "scene.yaml"), "--seed", "1",
+                                "--kb", str(tmp_path / "kb.sqlite"), "--out", str(tmp_path / "out"), "--json", "--quiet")
+    assert code == 0, err
+    data = json.loads(out)
+    assert [o["name"] for o in data["objects"]] == ["white_3D_cuboid", "white_3D_cuboid_2"]
+    assert [o["source"] for o in data["objects"]] == ["probed", "kb"]       # one probe for the shared base entry
+    assert data["objects"][0]["properties"] == data["objects"][1]["properties"]
+    assert data["scene"]["name"] == "two_blocks" and data["success"]
+    assert len(data["plan"]) == data["optimal_length"]

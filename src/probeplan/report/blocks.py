@@ -32,6 +32,13 @@ class Para:
 @dataclass
 class Bullets:
     items: list[str]
+    ordered: bool = False
+    columns: int = 1          # HTML: flow a long list into this many columns
+
+
+@dataclass
+class Nav:
+    links: list[tuple[str, str]]     # (anchor, text)
 
 
 @dataclass
@@ -56,6 +63,7 @@ class Figures:
 class Code:
     text: str
     lang: str = ""
+    wrap: bool = False        # prose (a model's reasoning) wraps; code keeps its lines
 
 
 @dataclass
@@ -64,7 +72,14 @@ class Details:
     blocks: list["Block"]
 
 
-Block = Union[Heading, Para, Bullets, Table, Figures, Code, Details]
+@dataclass
+class Columns:
+    """Blocks side by side in HTML (one after the other in Markdown)."""
+
+    columns: list[list["Block"]]
+
+
+Block = Union[Heading, Para, Bullets, Nav, Table, Figures, Code, Details, Columns]
 
 
 # ---------------------------------------------------------------------------------------------- Markdown
@@ -77,13 +92,19 @@ def _md_blocks(blocks: Sequence[Block], base: Path) -> list[str]:
     out: list[str] = []
     for b in blocks:
         if isinstance(b, Heading):
-            out.append(f"{'#' * b.level} {b.text}")
+            # An explicit anchor, so the Markdown links of the Nav block work in any renderer that keeps HTML.
+            out.append((f'<a id="{b.anchor}"></a>\n\n' if b.anchor else "") + f"{'#' * b.level} {b.text}")
         elif isinstance(b, Para):
             mark = {"ok": "✅ ", "bad": "❌ ", "note": ""}.get(b.tone)
             out.append(b.text if mark is None else "\n".join(
                 "> " + (mark if i == 0 else "") + line for i, line in enumerate(b.text.split("\n"))))
         elif isinstance(b, Bullets):
-            out.append("\n".join(f"- {item}" for item in b.items))
+            out.append("\n".join(f"{f'{i}.' if b.ordered else '-'} {item}" for i, item in enumerate(b.items, 1)))
+        elif isinstance(b, Nav):
+            out.append(" · ".join(f"[{text}](#{anchor})" for anchor, text in b.links))
+        elif isinstance(b, Columns):
+            for col in b.columns:
+                out.extend(_md_blocks(col, base))
         elif isinstance(b, Table):
             lines = ["| " + " | ".join(_md_cell(h) for h in b.headers) + " |",
                      "|" + "|".join("---" for _ in b.headers) + "|"]
@@ -141,7 +162,14 @@ def _html_blocks(blocks: Sequence[Block]) -> list[str]:
             cls = f' class="callout {b.tone}"' if b.tone else ""
             out.append(f"<p{cls}>{_inline(b.text)}</p>")
         elif isinstance(b, Bullets):
-            out.append("<ul>" + "".join(f"<li>{_inline(i)}</li>" for i in b.items) + "</ul>")
+            tag = "ol" if b.ordered else "ul"
+            style = f' style="columns: {b.columns}"' if b.columns > 1 else ""
+            out.append(f"<{tag}{style}>" + "".join(f"<li>{_inline(i)}</li>" for i in b.items) + f"</{tag}>")
+        elif isinstance(b, Nav):
+            out.append('<nav>' + "".join(f'<a href="#{_esc(a)}">{_inline(t)}</a>' for a, t in b.links) + "</nav>")
+        elif isinstance(b, Columns):
+            out.append('<div class="columns">' + "".join(f"<div>{''.join(_html_blocks(c))}</div>" for c in b.columns)
+                       + "</div>")
         elif isinstance(b, Table):
             head = "".join(f"<th>{_inline(h)}</th>" for h in b.headers)
             rows = []
@@ -160,7 +188,8 @@ def _html_blocks(blocks: Sequence[Block]) -> list[str]:
                 figs.append(f"<figure>{body}<figcaption>{_inline(f.caption)}</figcaption></figure>")
             out.append(f'<div class="figures n{len(b.items)}">{"".join(figs)}</div>')
         elif isinstance(b, Code):
-            out.append(f'<pre><code class="{_esc(b.lang)}">{_esc(b.text.rstrip())}</code></pre>')
+            cls = ' class="wrap"' if b.wrap else ""
+            out.append(f'<pre{cls}><code class="{_esc(b.lang)}">{_esc(b.text.rstrip())}</code></pre>')
         elif isinstance(b, Details):
             out.append(f"<details><summary>{_inline(b.summary)}</summary>{''.join(_html_blocks(b.blocks))}</details>")
     return out
