@@ -29,7 +29,7 @@ MIXED = [
     ("cylinder", (0.07, 0.10), WHITE, 0.15, 0.12, 0.0, 1.0, "white_3D_cylinder"),
     ("sheet", (0.15, 0.10, 0.002), BLUE, 0.00, -0.12, -0.2, 1.0, "blue_2D_rectangle"),
     ("rod", (0.22, 0.008), BLACK, -0.20, -0.15, 0.5, 1.0, "black_1D_line"),
-    ("disc", (0.12, 0.001), (0.9, 0.95, 1.0), 0.22, -0.10, 0.0, 0.25, "transparent_2D_circle"),
+    ("disc", (0.12, 0.001), (0.95, 0.95, 0.95), 0.22, -0.10, 0.0, 0.3, "transparent_2D_circle"),   # a clear film
     ("cone", (0.08, 0.09), YELLOW, 0.02, 0.20, 0.0, 1.0, "yellow_3D_cone"),
     ("sphere", (0.07,), GREEN, -0.05, 0.03, 0.0, 1.0, "green_3D_sphere"),
 ]
