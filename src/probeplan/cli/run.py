@@ -18,7 +18,7 @@ InstanceOption = Annotated[Optional[int], typer.Option(
     "--instance", metavar="N", show_default=False, help="Paper instance 1–38 to lay out on the table.")]
 SceneOption = Annotated[Optional[Path], typer.Option(
     "--scene", metavar="FILE", show_default=False,
-    help="Scene file (YAML): objects: [spec name or path, …], optional name and instruction.")]
+    help="Scene file (YAML): objects (a list of spec names or paths), optional name and instruction.")]
 SeedOption = Annotated[int, typer.Option("--seed", metavar="S", help="Layout, camera and lighting seed.")]
 LlmOption = Annotated[str, typer.Option(
     "--llm", metavar="SPEC", help="Language model for the llm stages: offline, openai:MODEL, record:FILE[=SPEC] "
@@ -94,7 +94,7 @@ def run_cmd(
 @bench_app.command("run")
 def bench_run_cmd(
     out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Where the runs and bench.json are written.")],
-    instance: Annotated[int, typer.Option("--instance", metavar="N", help="Paper instance to run.")] = 15,
+    instance: Annotated[int, typer.Option("--instance", metavar="N", min=1, max=38, help="Paper instance to run.")] = 15,
     repeats: Annotated[int, typer.Option("--repeats", "-r", min=1, help="Timed runs of each kind.")] = 3,
     seed: SeedOption = 0,
     as_json: Annotated[bool, typer.Option("--json", help="Print the figures as JSON on stdout.")] = False,

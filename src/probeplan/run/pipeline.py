@@ -84,7 +84,9 @@ def run(options: RunOptions, progress: Progress | None = None,
                 lab.close()
             kb_path = str(kb.path)
         timings.update(reasoning.timings)
+        t = time.perf_counter()
         views = _save_views(reasoning, out)
+        timings["save"] = timings.get("save", 0.0) + time.perf_counter() - t
 
         task = reasoning.task(scene.instruction)
         with progress.stage(f"planning ({options.domain} domain, {options.planner} planner)"):
@@ -98,6 +100,8 @@ def run(options: RunOptions, progress: Progress | None = None,
             chat.close()
 
     data = _result(options, scene, scene_source, kb_path, reasoning, outcome, usage, views, plan_files, timings)
+    if chat is None and options.llm.strip() != "offline":
+        data["warnings"].append(f"--llm {options.llm} was given, but every stage ran offline")
     for w in data["warnings"]:
         progress.note(f"warning: {w}")
     with progress.stage("writing the report"):
