@@ -300,7 +300,8 @@ def _domain(run: dict) -> list[Block]:
     kept = set(run["constraints"])
     blocks: list[Block] = [Heading(2, "4. Domain and instance", "domain")]
     blocks += [Para("The rules the plan must obey (the constraint set C), as compiled for these objects:"),
-               Bullets([f"{'✔' if c.number in kept else '✘ dropped'}: ({c.number}) {c.text}" for c in CONSTRAINTS])]
+               Bullets([f"({c.number}) {c.text}" + ("" if c.number in kept else " (dropped: it does not apply here)")
+                        for c in CONSTRAINTS])]
     who = "the language model" if run["stages"]["domain"] == "llm" else "the offline domain generator"
     blocks += [Para(f"The domain as executable Python (`Object`, `Box` and `Action` with one method per primitive), "
                     f"written by {who}:"),
@@ -332,7 +333,9 @@ def _plan(run: dict) -> list[Block]:
             problem = ("ok" if r["success"] else
                        (r["semantic_errors"][0] if r["semantic_errors"] else r["syntax_error"] or r["runtime_error"]
                         or r["blocked"] or "goal not reached"))
-            rows.append([str(r["round"]), r["case"] or "success", str(r["plan_length"]), problem])
+            outcome = {None: "valid", "I": "case I: a rule broken", "II": "case II: goal not reached"}.get(
+                r["case"], f"script failed ({r['case']})")
+            rows.append([str(r["round"]), outcome, str(r["plan_length"]), problem])
         blocks += [Para("Replanning: each round's script was run by the validator; its output went back to the planner, "
                         "which revised its actions and then the plan (case I: a rule was broken; case II: no rule was "
                         "broken but the goal was not reached)."),
