@@ -36,7 +36,9 @@ class PerceptionParams:
     grid_res: float = 0.001           # m per cell of the footprint rasters
     h_max: float = 0.40               # m: the tallest object looked for
     min_profile_height: float = 0.004  # m: objects whose flat fit is lower are taken as flat (sheets, rods)
-    profile_margin: float = 0.01      # a tapering or domed solid must match the side view this much better than a flat one
+    flat_top_uniformity: float = 0.85  # a top this evenly lit seen from above is flat …
+    flat_top_margin: float = 0.03     # … and another solid must match the side view this much better to win
+    profile_margin: float = 0.01      # otherwise a flat solid must match this much better to win
     max_profile_aspect: float = 2.5   # footprints longer than this × their width are not cones, pyramids or spheres
 
 
@@ -125,6 +127,7 @@ class _Candidate:
     height: float = 0.0
     profile: str = "flat"
     fit: dict = field(default_factory=dict)   # profile → how well that solid matches the side view (Dice)
+    uniformity: float = 1.0            # how evenly its top is lit, seen from above
     depth: float = 0.0                 # side-camera depth of its centroid
     colour_feat: np.ndarray = None     # its colour in the top view (see colour_features)
 
@@ -185,7 +188,7 @@ def detect(views: Views, background: Views, params: PerceptionParams = Perceptio
             _set_model(c, side_cam, tz, side_fg, params)
         _share_side_pixels(cands, views.side, side_fg, side_cam, tz, fitted)
         for c in cands:
-            _fit(c, top_cam, side_cam, tz, params)
+            _fit(c, views.top, top_cam, side_cam, tz, params)
 
     objects = []
     for c in cands:
@@ -414,7 +417,23 @@ def _model_footprint(c: _Candidate, cam: CameraModel, tz: float, profile: str, h
         M = np.hstack([A, (centre - A @ centre)[:, None]])
         out = cv2.warpAffine(mid.view(np.uint8), M, (mid.shape[1], mid.shape[0]), flags=cv2.INTER_NEAREST)
         return out.view(bool)
-    return c.base   # a cone or pyramid is seen from above as its base
+    return _without_apex(c.base)   # a cone, pyramid or frustum is seen from above as its base
+
+
+def _without_apex(base: np.ndarray) -> np.ndarray:
+    """A cone's or pyramid's base from its outline seen from above.
+
+    Off the top camera's axis a tall apex is seen beyond the base, drawing the outline out into
+    a tip. Most bases are symmetric about their centre (discs, squares, rectangles, regular
+    polygons), and the tip is not: keeping what the outline and its reflection through the centre
+    of its largest inscribed circle share removes the tip and keeps the base.
+    """
+    dist = cv2.distanceTransform(np.pad(base.view(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    cy, cx = np.unravel_index(int(np.argmax(dist)), dist.shape)
+    M = np.array([[-1.0, 0.0, 2.0 * cx], [0.0, -1.0, 2.0 * cy]])
+    mirrored = cv2.warpAffine(base.view(np.uint8), M, (base.shape[1], base.shape[0]), flags=cv2.INTER_NEAREST).view(bool)
+    kept = base & mirrored
+    return kept if np.count_nonzero(kept) >= 0.5 * np.count_nonzero(base) else base
 
 
 def _fit_model(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float,
@@ -461,32 +480,74 @@ def _fit_model(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: f
     return h, fine[h][1], fine[h][2]
 
 
-def _fit(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float, params: PerceptionParams) -> None:
-    """Height, side profile and footprint of one object: the best of a flat-topped, a tapering and a domed solid.
+def top_uniformity(c: _Candidate, top_img: np.ndarray, cam: CameraModel, tz: float, footprint: np.ndarray,
+                   h: float, scale: float = 1.0) -> float:
+    """Share of a flat top, seen from above, lit within a few percent of its median brightness.
 
-    Only flat tops are tried for objects too low for a profile to mean anything, for footprints that
-    are not convex (a solid of the other profiles has a convex outline) and for long thin ones.
+    The top is ``footprint`` scaled by ``scale`` about its centre, at height ``h``. A flat top is
+    one plane and is lit evenly (≈ 1); the faces of a pyramid, the slope of a cone and the curve
+    of a sphere are not.
+    """
+    outline = geo.footprint_outline(footprint, c.grid, convex=True)
+    if len(outline) < 3:
+        return 1.0
+    centre = outline.mean(0)
+    outline = centre + scale * (outline - centre)
+    uv = cam.project(np.column_stack([outline, np.full(len(outline), tz + h)])) - geo.PIXEL_CENTRE
+    face = np.zeros(c.top_mask.shape, np.uint8)
+    cv2.fillConvexPoly(face, np.round(uv * 16).astype(np.int32), 1, shift=4)
+    face = cv2.erode(face, np.ones((5, 5), np.uint8)).view(bool) & c.top_mask
+    if np.count_nonzero(face) < 20:
+        return 1.0
+    lum = top_img[face].astype(np.float32) @ np.array([0.299, 0.587, 0.114], np.float32)
+    med = float(np.median(lum))
+    return float(np.mean(np.abs(lum - med) <= 0.08 * med + 2.0))
+
+
+def _fit(c: _Candidate, top_img: np.ndarray, top_cam: CameraModel, side_cam: CameraModel, tz: float,
+         params: PerceptionParams) -> None:
+    """Height, side profile and footprint of one object: the solid that best explains both views.
+
+    Tried: flat-topped (the footprint extruded), frustum, tapering to a point and domed. Only flat
+    tops are tried for objects too low for a profile to mean anything, for footprints that are not
+    convex and for long thin ones. Where silhouettes alone hardly tell the solids apart (a low
+    pyramid seen from above at a slant looks like a low box), the top view decides: an evenly lit
+    top is one flat face.
     """
     c.fit = {}
     if not c.owned.any():
-        c.height, c.profile, c.footprint = 0.0, "flat", c.base
+        c.height, c.profile, c.footprint, c.uniformity = 0.0, "flat", c.base, 1.0
         return
     h, score, fp = _fit_model(c, top_cam, side_cam, tz, "flat")
     c.height, c.profile, c.footprint, c.fit["flat"] = h, "flat", fp, score
+    c.uniformity = top_uniformity(c, top_img, top_cam, tz, fp, h)
     (_, _), (w, l), _ = cv2.minAreaRect(np.column_stack(np.nonzero(fp)).astype(np.float32))
     if h < params.min_profile_height or not c.convex or max(w, l) > params.max_profile_aspect * max(min(w, l), 1.0):
         return
-    for profile in ("tapered", "rounded"):
-        h, score, fp = _fit_model(c, top_cam, side_cam, tz, profile)
-        c.fit[profile] = score
-        # Another profile must explain the view clearly better than the simplest one.
-        if score > c.fit[c.profile] + params.profile_margin * (c.profile == "flat"):
-            c.height, c.profile, c.footprint = h, profile, fp
+    others = {}
+    for profile in ("frustum", "tapered", "rounded"):
+        others[profile] = _fit_model(c, top_cam, side_cam, tz, profile)
+        c.fit[profile] = others[profile][1]
+    if c.uniformity >= params.flat_top_uniformity:
+        # One evenly lit top: flat, unless another solid explains the side view clearly better.
+        best = max(others, key=lambda k: others[k][1])
+        if others[best][1] <= c.fit["flat"] + params.flat_top_margin:
+            return
+    else:
+        # Not one flat top. A frustum still has a smaller flat top in the middle, which must be seen.
+        h_f, _, fp_f = others["frustum"]
+        if top_uniformity(c, top_img, top_cam, tz, fp_f, h_f, scale=0.5) < params.flat_top_uniformity:
+            others.pop("frustum")
+        best = max(others, key=lambda k: others[k][1])
+        if others[best][1] < c.fit["flat"] - params.profile_margin:
+            return
+    c.height, c.footprint = others[best][0], others[best][2]
+    c.profile = best
 
 
 def _describe(c: _Candidate, views: Views, background: Views, palette: Palette) -> DetectedObject:
     fp: Footprint = measure_footprint(c.footprint, c.grid.res, (c.grid.x0, c.grid.y0))
-    m = Measurements(fp, c.height, c.profile, {k: round(v, 4) for k, v in c.fit.items()})
+    m = Measurements(fp, c.height, c.profile, {k: round(float(v), 4) for k, v in c.fit.items()}, round(c.uniformity, 4))
     dim, shape = dimension_and_shape(m)
     inner = cv2.erode(c.top_mask.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
     rgb = representative_colour(views.top[c.top_mask], background.top[c.top_mask], inner[c.top_mask])

@@ -193,13 +193,15 @@ def cover_index(cam: CameraModel, outline: np.ndarray, table_z: float, levels: n
 
 
 #: Side profiles a solid can have: how its cross-section shrinks with height t = z / h (0 at the table, 1 at the top).
-PROFILES = ("flat", "tapered", "rounded")
+PROFILES = ("flat", "frustum", "tapered", "rounded")
 _SLICES = np.linspace(0.0, 1.0, 9)
 
 
 def _taper(profile: str, t: np.ndarray) -> np.ndarray:
     if profile == "tapered":      # to a point: cones and pyramids
         return 1.0 - t
+    if profile == "frustum":      # to a smaller top: truncated cones and pyramids
+        return 1.0 - 0.5 * t
     if profile == "rounded":      # widest half-way up, closing at top and bottom: spheres
         return np.sqrt(np.clip(1.0 - (2.0 * t - 1.0) ** 2, 0.0, 1.0))
     return np.ones_like(t)        # flat: prisms
@@ -209,8 +211,9 @@ def solid_silhouette(cam: CameraModel, outline: np.ndarray, table_z: float, h: f
                      convex: bool = True) -> np.ndarray:
     """Mask (in ``roi``) of a solid of height ``h`` whose cross-sections are ``outline`` scaled by its profile.
 
-    ``flat`` is the footprint extruded (any outline); ``tapered`` and ``rounded`` shrink the
-    (convex) outline about its centre towards the top, as cones, pyramids and spheres do.
+    ``flat`` is the footprint extruded (any outline); ``frustum``, ``tapered`` and ``rounded``
+    shrink the (convex) outline about its centre towards the top: to half its size, to a point
+    (cones, pyramids), or as a sphere does.
     """
     if profile == "flat" or h <= 0:
         return prism_silhouette(cam, outline, table_z, h, roi, convex=convex)

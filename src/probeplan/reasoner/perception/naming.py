@@ -11,9 +11,11 @@ Dimension (what the definitions say, made measurable):
 
 Shape comes from the footprint seen from above (round, rectangular, triangular,
 other polygon, or with a hole) and, for 3D objects, from the side profile, i.e.
-which solid explains the side view best: ``flat`` (the footprint extruded:
-prisms), ``tapered`` (shrinking to a point: cones and pyramids) or ``rounded``
-(widest half-way up: spheres).
+which solid explains the views best: ``flat`` (the footprint extruded:
+prisms), ``frustum`` (shrinking to a smaller top), ``tapered`` (shrinking to a
+point: cones and pyramids) or ``rounded`` (widest half-way up: spheres). A
+frustum with a round outline has two parallel circular faces joined by a curved
+one, which is the definition of a cylinder; with flat faces it is a polyhedron.
 """
 
 from __future__ import annotations
@@ -30,7 +32,8 @@ FLATNESS = 0.12         # 2D: height ≤ this × width …
 FLAT_ABS = 0.004        # … or height ≤ this many metres
 HOLE_FRACTION = 0.04    # a hole larger than this share of the outline's area is a real hole (a loop)
 ROUND_DEVIATION = 0.033 # round: RMS distance of the outline from its best circle / radius below this …
-ROUND_AXES = 0.85       # … and the fitted ellipse's minor/major axis ratio above this
+ROUND_AXES = 0.85       # … and the fitted ellipse's minor/major axis ratio above this …
+ROUND_CORNERS = 11      # … and at least this many corners left when the outline is simplified (a hexagon: 6)
 RECT_FILL = 0.88        # rectangle: fills at least this share of its minimum-area rectangle
 TRIANGLE_FILL = 0.88    # triangle: fills at least this share of its minimum enclosing triangle
 CUBE_RATIO = 1.2        # cube: longest / shortest of its three extents at most this
@@ -61,7 +64,7 @@ class Footprint:
         """round · rectangle · triangle · polygon · loop."""
         if self.hole_fraction > HOLE_FRACTION:
             return "loop"
-        if self.radial_deviation < ROUND_DEVIATION and self.axis_ratio > ROUND_AXES:
+        if self.radial_deviation < ROUND_DEVIATION and self.axis_ratio > ROUND_AXES and self.vertices >= ROUND_CORNERS:
             return "round"
         if self.rect_fill >= RECT_FILL:
             return "rectangle"
@@ -136,8 +139,9 @@ class Measurements:
 
     footprint: Footprint
     height: float
-    profile: str             # flat · tapered · rounded: the solid that best matches the side view
+    profile: str             # flat · frustum · tapered · rounded: the solid that best explains the views
     fit: dict[str, float] = field(default_factory=dict)   # profile → its overlap with the side view (Dice)
+    top_uniformity: float = 1.0   # share of its top, seen from above, lit evenly (a flat top: ≈ 1)
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -163,6 +167,8 @@ def shape_of(m: Measurements, dim: Dimension) -> str:
         return {"loop": "loop", "round": "circle", "rectangle": "rectangle", "triangle": "triangle"}.get(outline, "polygon")
     if m.profile == "tapered":
         return "cone" if outline == "round" else "pyramid"
+    if m.profile == "frustum":
+        return "cylinder" if outline == "round" else "polyhedron"
     if m.profile == "rounded":
         if outline != "round":
             return "polyhedron"
