@@ -74,11 +74,6 @@ def run_cmd(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress on stderr.")] = False,
 ) -> None:
     """Run the whole method on a scene: detect, name, look up or probe, plan, validate, report."""
-    import os
-
-    # The lab renders offscreen; MuJoCo picks its GL backend when first imported, so choose it before that.
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
     from ..run import RunOptions, run
     from ..run.progress import Progress, RichProgress
     from .common import emit

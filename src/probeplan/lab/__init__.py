@@ -6,6 +6,13 @@ implementation; a real robot with cameras is another. Nothing outside this
 package imports MuJoCo, and MuJoCo itself is imported only when a lab is used.
 """
 
+import os
+
+# MuJoCo chooses its GL backend when it is first imported, and every import of it
+# passes through this package: default to headless EGL (Mesa on the CPU) here.
+os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
+
 from .base import CameraModel, Lab, LabScene, ProbeRecord, ProbeTarget, SensingSeries, Views, labs
 from . import simulator as _simulator  # noqa: F401  (registers "mujoco")
 
