@@ -8,13 +8,13 @@ thresholds (see :mod:`probeplan.reasoner.probing.calibration`).
 from __future__ import annotations
 
 import shlex
-import sys
 import time
 from pathlib import Path
 from typing import Optional
 
 import typer
 
+from ..model import ProbeplanError
 from . import app
 from .bench import parse_int_list
 from .common import console, dumps, emit
@@ -45,25 +45,27 @@ def probing_cmd(
 
     seed_list = list(parse_int_list(seeds, "seeds", 0, 10**9))
     if not seed_list:
-        from ..model import ProbeplanError
-
         raise ProbeplanError("--seeds: give at least one seed, e.g. 1-10")
-    command = "probeplan " + shlex.join(sys.argv[1:])
+    # the command that reproduces this fit (the options that change it, in a fixed order)
+    command = shlex.join(["probeplan", "calibrate", "probing", "--seeds", seeds, "--out", str(out)]
+                         + (["--workers", str(workers)] if workers > 1 else []) + (["--install"] if install else []))
     total = len(seed_list) * len(paper_objects())
     t0 = time.perf_counter()
     with Progress(TextColumn("calibrating"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.description}"),
                   TimeElapsedColumn(), console=console, disable=quiet, transient=True) as bar:
         task = bar.add_task("", total=total)
 
-        def done(s: cal.Sample) -> None:
+        def done(s: cal.Sample | cal.Failure) -> None:
             bar.update(task, advance=1, description=f"object {s.index} seed {s.seed}")
 
-        samples = cal.collect(seed_list, workers=workers, on_done=done)
+        samples, failures = cal.collect(seed_list, workers=workers, on_done=done)
+    if not samples:
+        raise ProbeplanError(f"calibration: every probe failed; the first: {failures[0].error}")
     thresholds, splits = cal.fit(samples)
     acc = cal.accuracy(samples, thresholds)
 
     out.mkdir(parents=True, exist_ok=True)
-    text = cal.thresholds_text(thresholds, splits, command, seed_list)
+    text = cal.thresholds_text(thresholds, splits, command, seed_list, failures)
     (out / THRESHOLDS_FILE).write_text(text)
     cal.write_features_csv(samples, out / "features.csv")
     installed = None
@@ -75,6 +77,7 @@ def probing_cmd(
         "seeds": seed_list,
         "objects": [o.index for o in paper_objects()],
         "probes": len(samples),
+        "failed_probes": [f.to_dict() for f in failures],
         "thresholds": {"change_during": round(thresholds.change, 4), "residual": round(thresholds.residual, 4)},
         "fit": {k: v.to_dict() for k, v in splits.items()},
         "training_accuracy": acc,
@@ -91,6 +94,8 @@ def probing_cmd(
             console.print(f"  {key}: threshold {f['threshold']}  ({f['below']} ≤ {f['lower_class_max']}, "
                           f"{f['above']} ≥ {f['upper_class_min']}, margin {f['margin']}, {f['errors']} errors)",
                           soft_wrap=True)
+        for f in r["failed_probes"]:
+            console.print(f"  [yellow]not fitted[/]: object {f['object']} seed {f['seed']}: {f['error']}", soft_wrap=True)
         console.print(f"  accuracy on these probes: {r['training_accuracy']['accuracy_pct']} %", soft_wrap=True)
         console.print(f"  wrote {r['files']['thresholds']}" + (f" and {installed}" if installed else ""), soft_wrap=True)
 

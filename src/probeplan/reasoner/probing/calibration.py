@@ -24,7 +24,7 @@ import yaml
 
 from ...model import ObjectName, ProbeAction, ProbeplanError, Property
 from .features import measure
-from .measured import Thresholds, classify
+from .measured import Thresholds, classify, full_grasp
 
 #: The properties on the upper side of each node of the tree.
 NODES = {
@@ -161,43 +161,71 @@ def probe_paper_object(spec: str, name: str, seed: int):
         return lab.probe(obj.probe_target(), action)
 
 
-def _one(job: tuple[str, str, str, str, int]) -> Sample:
+@dataclass
+class Failure:
+    """A calibration probe the lab could not carry out (e.g. an unstable simulation): reported, not fitted."""
+
+    index: str
+    spec: str
+    seed: int
+    error: str
+
+    def to_dict(self) -> dict:
+        return {"object": self.index, "spec": self.spec, "seed": self.seed, "error": self.error}
+
+
+def _one(job: tuple[str, str, str, str, int]) -> Sample | Failure:
     index, spec, name, truth, seed = job
     t0 = time.perf_counter()
-    record = probe_paper_object(spec, name, seed)
-    feats = measure(record, ObjectName.parse(name).dimension)
+    try:
+        record = probe_paper_object(spec, name, seed)
+        feats = measure(record, ObjectName.parse(name).dimension)
+    except ProbeplanError as e:
+        return Failure(index, spec, seed, str(e))
+    if not full_grasp(feats):
+        # fit only on actions carried out as planned
+        return Failure(index, spec, seed, f"only {int(feats['grippers_closed'])} of the "
+                                          f"{int(feats['grippers_needed'])} grippers closed on the object")
     return Sample(index, spec, name, seed, Property(truth), feats, time.perf_counter() - t0)
 
 
-def collect(seeds: list[int], workers: int = 1, on_done: Callable[[Sample], None] | None = None) -> list[Sample]:
-    """Probe each of the paper's 14 objects once per seed and measure the features."""
+def collect(seeds: list[int], workers: int = 1,
+            on_done: Callable[[Sample | Failure], None] | None = None) -> tuple[list[Sample], list[Failure]]:
+    """Probe each of the paper's 14 objects once per seed and measure the features.
+
+    A probe the lab cannot carry out is returned as a :class:`Failure` and left
+    out of the fit; the command reports every one.
+    """
     from ...dataset import ground_truth, paper_objects
 
     truth = ground_truth()
     jobs = [(o.index, o.spec, o.name, truth[o.spec].value, s) for s in seeds for o in paper_objects()]
-    samples: list[Sample] = []
+    results: list[Sample | Failure] = []
     if workers <= 1:
         for job in jobs:
-            samples.append(_one(job))
+            results.append(_one(job))
             if on_done:
-                on_done(samples[-1])
+                on_done(results[-1])
     else:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
         # a fresh interpreter per worker: renderer contexts do not survive a fork
         with ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")) as pool:
-            for sample in pool.map(_one, jobs):
-                samples.append(sample)
+            for result in pool.map(_one, jobs):
+                results.append(result)
                 if on_done:
-                    on_done(sample)
-    return samples
+                    on_done(result)
+    samples = [r for r in results if isinstance(r, Sample)]
+    failures = [r for r in results if isinstance(r, Failure)]
+    return samples, failures
 
 
 # ------------------------------------------------------------------------------------------------ writing
 
 
-def thresholds_text(thresholds: Thresholds, splits: dict[str, Split], command: str, seeds: list[int]) -> str:
+def thresholds_text(thresholds: Thresholds, splits: dict[str, Split], command: str, seeds: list[int],
+                    failures: list[Failure] = ()) -> str:
     """``thresholds.yaml``: the two thresholds, how they were fitted, and a header saying by what command."""
     date = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     header = (
@@ -208,6 +236,8 @@ def thresholds_text(thresholds: Thresholds, splits: dict[str, Split], command: s
         "# Fitted on the paper's 14 objects only (ground truth used to fit, never by the prober);\n"
         "# each threshold is the middle of the widest gap between the two classes of its node.\n"
     )
+    for f in failures:
+        header += f"# Not fitted (the lab failed): object {f.index} seed {f.seed}: {f.error}\n"
     body = {
         "thresholds": {"change_during": round(thresholds.change, 4), "residual": round(thresholds.residual, 4)},
         "fit": {k: v.to_dict() for k, v in splits.items()},

@@ -8,10 +8,11 @@ robot's sensing. Nothing reads an object's specification, label or identity.
 The decision tree needs two numbers, each a measure of the object's shape that
 the action of its dimension is designed to change, compared across the captures:
 
-- 1D (bend): the aspect ratio of the rod's top-view silhouette (square root of
-  the ratio of its second moments). A straight rod is a thin line, whatever its
-  pose and even with its ends hidden by the grippers; bent into an arc it is not.
-  Changes are differences of that ratio.
+- 1D (bend): the spread of the rod's top-view silhouette across its principal
+  axis (the square root of the smaller second moment), in units of its spread
+  along the axis before the action. A straight rod keeps its small spread (its
+  width) whatever its pose, and even with its ends hidden by the grippers; bent
+  into an arc it spreads. Changes are differences of that spread.
 - 2D (fold): the sheet's footprint area in the top view, in m² from the
   calibrated camera. Folding one half onto the other halves it; lying flat
   again the sheet has its full area wherever it slid to. Changes are fractions
@@ -81,7 +82,8 @@ class Silhouette:
     bottom_row: int
     centroid: tuple[float, float]          # (u, v)
     principal_extent_px: float             # length along the principal axis
-    elongation: float                      # sqrt(minor / major second moment)
+    major_var_px2: float                   # second moments along and across the principal axis
+    minor_var_px2: float
 
     @property
     def height_px(self) -> int:
@@ -122,6 +124,12 @@ def _chromaticity(img: np.ndarray) -> np.ndarray:
     return f / f.sum(-1, keepdims=True)
 
 
+def _distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Euclidean distance between the last axes of ``a`` and ``b``."""
+    d = a - b
+    return np.sqrt(np.einsum("...c,...c->...", d, d))
+
+
 def table_chromaticity(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
     """The table's colour, brightness divided out: the median chromaticity of the empty station's saturated pixels."""
     chroma = _chromaticity(background)
@@ -129,7 +137,8 @@ def table_chromaticity(background: np.ndarray, p: SilhouetteParams = PARAMS) -> 
     table = (hsv[..., 1] > 90) & (hsv[..., 2] > 40) & ~end_effector_mask(background, p)
     if table.sum() < 0.05 * table.size:
         raise ProbeplanError("probe record: the empty-station image shows no table (too few table-coloured pixels)")
-    return np.median(chroma[table], axis=0)
+    # a thinned sample of the table is plenty for a median, and much faster
+    return np.median(chroma[table][::7], axis=0)
 
 
 def empty_station(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
@@ -154,9 +163,9 @@ def object_mask(img: np.ndarray, background: np.ndarray, table: np.ndarray, regi
     chromaticity and is rejected; a black object is caught by being darker
     than any shadow.
     """
-    diff = np.linalg.norm(img.astype(np.float32) - background.astype(np.float32), axis=-1) / 255.0
+    diff = _distance(img.astype(np.float32), background.astype(np.float32)) / 255.0
     changed = diff > p.unchanged
-    off_table = np.linalg.norm(_chromaticity(img) - table, axis=-1) > p.chroma
+    off_table = _distance(_chromaticity(img), table) > p.chroma
     lum_i = img.astype(np.float32).mean(-1) + 1.0
     lum_b = background.astype(np.float32).mean(-1) + 1.0
     # darker than any shadow, where the station itself is lit (the side view's sky is black already)
@@ -181,9 +190,9 @@ def table_region(background: np.ndarray, table: np.ndarray, p: SilhouetteParams 
     Seen from above, the object lies on the table, so nothing beyond the
     table's edge (floor, arms parked over it) can be object.
     """
-    near = np.linalg.norm(_chromaticity(background) - table, axis=-1) <= p.chroma
-    pts = cv2.findNonZero(near.astype(np.uint8))
-    hull = cv2.convexHull(pts)
+    near = (_distance(_chromaticity(background), table) <= p.chroma).astype(np.uint8)
+    contours, _ = cv2.findContours(near, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    hull = cv2.convexHull(np.concatenate(contours))
     out = np.zeros(background.shape[:2], np.uint8)
     cv2.fillConvexPoly(out, hull, 1)
     return out.astype(bool)
@@ -192,7 +201,7 @@ def table_region(background: np.ndarray, table: np.ndarray, p: SilhouetteParams 
 def silhouette(mask: np.ndarray) -> Silhouette:
     vs, us = np.nonzero(mask)
     if len(us) < 3:
-        return Silhouette(mask, int(len(us)), 0, -1, (math.nan, math.nan), 0.0, 0.0)
+        return Silhouette(mask, int(len(us)), 0, -1, (math.nan, math.nan), 0.0, 0.0, 0.0)
     pts = np.stack([us, vs], 1).astype(np.float64)
     c = pts.mean(0)
     cov = np.cov((pts - c).T)
@@ -200,8 +209,8 @@ def silhouette(mask: np.ndarray) -> Silhouette:
     axis = evecs[:, 1]
     proj = (pts - c) @ axis
     extent = float(proj.max() - proj.min() + 1.0)
-    elong = float(math.sqrt(max(evals[0], 0.0) / max(evals[1], 1e-9)))
-    return Silhouette(mask, int(len(us)), int(vs.min()), int(vs.max()), (float(c[0]), float(c[1])), extent, elong)
+    return Silhouette(mask, int(len(us)), int(vs.min()), int(vs.max()), (float(c[0]), float(c[1])), extent,
+                      float(max(evals[1], 0.0)), float(max(evals[0], 0.0)))
 
 
 # --------------------------------------------------------------------------- metric scale from the cameras
@@ -270,6 +279,10 @@ def _sensing(record: ProbeRecord) -> dict[str, float]:
     else:
         travel = float(np.linalg.norm(pos[idx[-1]] - pos[idx[0]]))
         commanded = float(np.linalg.norm(cmd[idx[-1]] - cmd[idx[0]])) if cmd is not None else math.nan
+    # how many grippers held the object while it was being deformed (reported by the grippers themselves)
+    held = s.extra.get("grippers_closed", s.extra.get("grasped"))
+    if held is not None and len(held) == len(phase):
+        out["grippers_closed"] = float(np.median(np.asarray(held, float)[idx]))
     out["travel_m"] = travel
     if "commanded_travel" in s.extra and len(s.extra["commanded_travel"]):
         commanded = float(s.extra["commanded_travel"][0])
@@ -312,6 +325,9 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
 
     top, side = sil["top"], sil["side"]
     feats: dict[str, float] = {}
+    # the spread across the principal axis, in units of the spread along it before the action: a straight rod
+    # keeps it (its width) when it slides, turns or has its ends hidden by the grippers; an arc widens it
+    along_before = math.sqrt(max(top["before"].major_var_px2, 1e-9))
     # metric sizes, from the calibrated cameras at the object's place on the table
     for phase in PHASES:
         t, s = top[phase], side[phase]
@@ -319,23 +335,25 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
             xy, m_per_px = _top_scale(record, *t.centroid, record.table_height)
             feats[f"{phase}_area_m2"] = t.area_px * m_per_px ** 2
             feats[f"{phase}_length_m"] = t.principal_extent_px * m_per_px
-            feats[f"{phase}_elongation"] = t.elongation
+            feats[f"{phase}_spread"] = math.sqrt(t.minor_var_px2) / along_before
             feats[f"{phase}_height_m"] = s.height_px / _side_px_per_m(record, xy[:2]) if s.area_px else 0.0
         else:
             feats[f"{phase}_area_m2"] = feats[f"{phase}_length_m"] = feats[f"{phase}_height_m"] = 0.0
-            feats[f"{phase}_elongation"] = 0.0
+            feats[f"{phase}_spread"] = 0.0
         feats[f"{phase}_side_area_px"] = float(s.area_px)
         feats[f"{phase}_top_area_px"] = float(t.area_px)
 
     feats["rise_after_m"] = feats["after_height_m"] - feats["before_height_m"]
     feats.update(_sensing(record))
+    # bending and folding hold the object in both grippers; pushing holds nothing
+    feats["grippers_needed"] = 0.0 if record.action is ProbeAction.PUSH else 2.0
     feats.update(_changes(feats, dimension))
     return feats
 
 
 #: What ``change_during`` and ``change_after`` are measured on, per dimension (for the evidence).
 PRINCIPAL_MEASURE = {
-    Dimension.D1: "top-view silhouette aspect ratio (difference from before)",
+    Dimension.D1: "top-view spread across the rod's axis, per spread along it before (increase since before)",
     Dimension.D2: "top-view footprint area (fraction lost since before)",
     Dimension.D3: "height: sensed indentation fraction during, side-view height lost after",
 }
@@ -345,10 +363,9 @@ def _changes(f: dict[str, float], dimension: Dimension) -> dict:
     """How much the action changed the object's principal measure, during it and after recovery."""
     out: dict = {"principal_measure": PRINCIPAL_MEASURE[dimension]}
     if dimension is Dimension.D1:
-        # bending turns a straight silhouette into an arc: its aspect ratio grows, whatever the rod's pose
-        # and even where the grippers hide its ends
-        out["change_during"] = f["during_elongation"] - f["before_elongation"]
-        out["change_after"] = f["after_elongation"] - f["before_elongation"]
+        # bending turns a straight silhouette into an arc, which spreads across its principal axis
+        out["change_during"] = f["during_spread"] - f["before_spread"]
+        out["change_after"] = f["after_spread"] - f["before_spread"]
     elif dimension is Dimension.D2:
         # folding lays one half on the other: the footprint halves; flat again, it has its full area
         out["change_during"] = 1.0 - _ratio(f["during_area_m2"], f["before_area_m2"])

@@ -77,6 +77,30 @@ def _rounded(v):
     return v
 
 
+def full_grasp(features: dict) -> bool:
+    """Whether every gripper the action needs closed on the object (True when the lab does not report it)."""
+    held, needed = features.get("grippers_closed"), features.get("grippers_needed", 0.0)
+    return held is None or held >= needed
+
+
+def check_grasp(features: dict, deformed: bool) -> None:
+    """Refuse to decide when the action cannot have acted on the object.
+
+    With no gripper on the object, nothing was bent or folded. With one of two,
+    a change still shows the object gave way, but no change says nothing about
+    its stiffness: the robot should probe again rather than call it rigid.
+    """
+    held, needed = features.get("grippers_closed"), features.get("grippers_needed", 0.0)
+    if held is None or not needed or held >= needed:
+        return
+    if held < 1:
+        raise ProbeplanError("probe record: no gripper closed on the object, so the action did not act on it; "
+                             "probe it again")
+    if not deformed:
+        raise ProbeplanError(f"probe record: only {int(held)} of the {int(needed)} grippers closed on the object "
+                             "and its shape did not change, which says nothing about its stiffness; probe it again")
+
+
 def classify(features: dict, dimension: Dimension, thresholds: Thresholds) -> tuple[Property, list[dict]]:
     """Walk the tree on measured ``features``; return the property and the branch taken, node by node."""
     change, residual = features["change_during"], features["residual"]
@@ -84,6 +108,7 @@ def classify(features: dict, dimension: Dimension, thresholds: Thresholds) -> tu
         raise ProbeplanError("probe record: the object's shape during the action could not be measured")
     branch = []
     deformed = change > thresholds.change
+    check_grasp(features, deformed)
     branch.append({"node": "shape changed during the action?", "measure": "change_during",
                    "value": _rounded(change), "threshold": thresholds.change, "answer": "yes" if deformed else "no"})
     if not deformed:
