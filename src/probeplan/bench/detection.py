@@ -125,11 +125,11 @@ class DetectionBenchmark(Benchmark):
                 for m, r in summary.metrics.items() if m != "headline"]
 
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
+        """Success rate per input variant, the paper's four beside ours (Fig. 7b's layout)."""
         pp = paper("detection")
-        methods = [m for m in summary.metrics if m != "headline"]
-        groups = [PAPER_NAMES.get(m, m) for m in methods]
-        ours = {k: [summary.metrics[m][k] for m in methods] for k in ("success", "missing", "hallucinations")}
-        theirs = {k: [pp.get(PAPER_NAMES.get(m, ""), {}).get(k) for m in methods]
-                  for k in ("success", "missing", "hallucinations")}
-        return [grouped_bars(out_dir / "table1b_detection.png", "Object detection", groups, ours,
-                             paper_series=theirs, ylabel="% of trials")]
+        ours = {PAPER_NAMES.get(m, m): r["success"] for m, r in summary.metrics.items() if m != "headline"}
+        groups = list(dict.fromkeys(list(pp) + list(ours)))
+        return [grouped_bars(out_dir / "table1b_detection.png", "Object detection: success rate", groups,
+                             {"ours": [ours.get(g) for g in groups]},
+                             paper_series={"published": [pp.get(g, {}).get("success") for g in groups]},
+                             ylabel="% of trials")]

@@ -29,7 +29,7 @@ def grouped_bars(path: Path, title: str, groups: Sequence[str], series: dict[str
     n = max(1, len(names))
     width = 0.8 / n
     x = np.arange(len(groups))
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.55 * len(groups) * n + 2), 3.6), dpi=120)
+    fig, ax = plt.subplots(figsize=(min(14.0, max(6.0, 0.3 * len(groups) * n + 3)), 3.8), dpi=120)
     for i, (label, values) in enumerate(series.items()):
         vals = [np.nan if v is None else v for v in values]
         ax.bar(x - 0.4 + width * (i + 0.5), vals, width, label=label, color=OURS_COLOURS[i % len(OURS_COLOURS)])
@@ -47,7 +47,8 @@ def grouped_bars(path: Path, title: str, groups: Sequence[str], series: dict[str
         ax.set_xlabel(xlabel)
     ax.set_title(title)
     ax.grid(axis="y", alpha=0.3)
-    ax.legend(fontsize=7, ncol=min(4, n), loc="lower right")
+    # Beside the axes, so the legend never hides a bar.
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)
@@ -62,7 +63,7 @@ def curves(path: Path, title: str, x: Sequence[int], series: dict[str, Sequence[
     use_agg()
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.0, 3.8), dpi=120)
+    fig, ax = plt.subplots(figsize=(7.5, 3.8), dpi=120)
     for i, (label, ys) in enumerate(series.items()):
         ax.plot(x, ys, marker="o", color=OURS_COLOURS[i % len(OURS_COLOURS)], label=label)
     for i, (label, ys) in enumerate((paper_series or {}).items()):
@@ -74,7 +75,7 @@ def curves(path: Path, title: str, x: Sequence[int], series: dict[str, Sequence[
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)

@@ -224,7 +224,9 @@ class ProbingBenchmark(Benchmark):
             return [[m, "accuracy on objects with a known truth (%)", v["accuracy"], None]
                     for m, v in summary.metrics.get("overall", {}).items()]
         pp, pl = paper("probing"), paper("lookalikes")
-        rows = [[m, "accuracy, objects 1–14 (%)", v["accuracy"], pp["overall"].get(m)]
+        best = max(pp["overall"].items(), key=lambda kv: kv[1])
+        rows = [[m, "accuracy, objects 1–14 (%)", v["accuracy"],
+                 pp["overall"][m] if m in pp["overall"] else f"{best[1]:.2f} ({best[0]})"]
                 for m, v in summary.metrics["overall"].items() if v["trials"]]
         rows += [[m, "accuracy, look-alikes 5, A, B, 7, C (%)", v,
                   f"{pl['overall']:.2f} (robot and robot+tree together)"]
@@ -248,6 +250,7 @@ class ProbingBenchmark(Benchmark):
             files.append(grouped_bars(
                 out_dir / "table1c_probing_by_object.png", "Property probing per object", main,
                 {m: [summary.metrics["by_object"][c].get(m) for c in main] for m in methods},
+                paper_series={m: [pp["objects"].get(c, {}).get(m) for c in main] for m in pp["methods"]},
                 ylabel="accuracy (%)", xlabel="object"))
         look = [c for c in LOOKALIKE_CASES if c in summary.metrics["by_object"]]
         ms = [m for m in methods if m in LOOKALIKE_METHODS]

@@ -101,11 +101,14 @@ def render_results_section(result: "SweepResult") -> str:
                          ours, theirs])
         targets += run.summary.targets
     env, o = result.environment, result.options
+    reused, total = sum(r.reused for r in result.runs), sum(len(r.trials) for r in result.runs)
     parts = [
         "## Results",
         "",
         f"Measured on this machine ({env.get('cpus')} CPUs) with `{result.command}` "
-        f"(seed {o.seed}, T = {o.trials}, language model: `{o.llm}`), in {result.wall_s / 60:.1f} minutes; "
+        f"(seed {o.seed}, T = {o.trials}, language model: `{o.llm}`), in {result.wall_s / 60:.1f} minutes"
+        + (f" (this invocation; {reused} of {total} trials were reused from an earlier run)" if reused else "")
+        + "; "
         f"probeplan {env.get('probeplan')}, MuJoCo {env.get('mujoco')}, Python {env.get('python')}. "
         "The paper's numbers are GPT-4o's; it has no offline methods, so beside ours the paper column shows "
         "its closest published figure, or nothing where it published none.",
