@@ -14,8 +14,9 @@ lightness_weight: 0.5
 transparent:
   min_table_share: 0.2      # a at least this …
   max_table_share: 0.95     # … and at most this (above: the table itself)
-  max_residual: 0.025       # RMS misfit of I = a*B + b, as a share of the RMS of I - B (a clear film: 0.00;
-                            # an opaque pink sheet on the magenta table: 0.04-0.12)
+  max_residual: 0.02        # RMS misfit of I = a*B + b on the 70 % best-fitting pixels, as a share of the
+                            # RMS of I - B (measured: a clear film 0.002-0.003; an opaque pink sheet on the
+                            # magenta table 0.037-0.119)
 colors:
   black:  [[20, 20, 20], [45, 45, 45]]
   gray:   [[110, 110, 110], [150, 150, 150], [185, 185, 185]]

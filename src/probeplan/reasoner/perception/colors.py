@@ -91,22 +91,30 @@ class Blend:
 
     table_share: float   # a
     tint: float          # b, 0–255
-    residual: float      # RMS misfit / RMS of I − B
+    residual: float      # RMS misfit (of the best-fitting pixels) / RMS of I − B
 
     def to_dict(self) -> dict:
         return {"table_share": round(self.table_share, 4), "tint": round(self.tint, 2), "residual": round(self.residual, 4)}
 
 
-def table_blend(pixels: np.ndarray, table: np.ndarray) -> Blend:
+def table_blend(pixels: np.ndarray, table: np.ndarray, keep: float = 0.7) -> Blend:
+    """Fit I ≈ a·B + b over an object's pixels, on the ``keep`` share of pixels that fit best.
+
+    The trimming lets a shadow cast across part of a clear film, or a glint, leave the fit
+    alone; an opaque colour misfits everywhere, so trimming does not hide it.
+    """
     I = np.asarray(pixels, float).reshape(-1, 3)
     B = np.asarray(table, float).reshape(-1, 3)
     if len(I) == 0:
         return Blend(0.0, 0.0, 1.0)
-    X = np.column_stack([B.ravel(), np.ones(I.size)])
-    (a, b), *_ = np.linalg.lstsq(X, I.ravel(), rcond=None)
-    misfit = np.sqrt(np.mean((I.ravel() - X @ np.array([a, b])) ** 2))
+    idx = np.arange(len(I))
+    for _ in range(3):
+        X = np.column_stack([B[idx].ravel(), np.ones(3 * len(idx))])
+        (a, b), *_ = np.linalg.lstsq(X, I[idx].ravel(), rcond=None)
+        misfit = np.linalg.norm(I - (a * B + b), axis=1)
+        idx = np.argsort(misfit, kind="stable")[:max(1, int(keep * len(I)))]
     change = np.sqrt(np.mean((I - B) ** 2))
-    return Blend(float(a), float(b), float(misfit / max(change, 1e-6)))
+    return Blend(float(a), float(b), float(np.sqrt(np.mean(misfit[idx] ** 2) / 3) / max(change, 1e-6)))
 
 
 def representative_colour(pixels: np.ndarray, table: np.ndarray, interior: np.ndarray) -> np.ndarray:

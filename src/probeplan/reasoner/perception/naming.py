@@ -33,7 +33,8 @@ FLAT_ABS = 0.004        # … or height ≤ this many metres
 HOLE_FRACTION = 0.04    # a hole larger than this share of the outline's area is a real hole (a loop)
 ROUND_DEVIATION = 0.033 # round: RMS distance of the outline from its best circle / radius below this …
 ROUND_AXES = 0.85       # … and the fitted ellipse's minor/major axis ratio above this …
-ROUND_CORNERS = 11      # … and at least this many corners left when the outline is simplified (a hexagon: 6)
+ROUND_CORNERS = 11      # … and at least this many corners left when the outline is simplified (a hexagon: 6),
+ROUND_SURE = 0.025      # unless the RMS distance is below this (a regular hexagon: 0.043, an octagon: 0.024)
 RECT_FILL = 0.88        # rectangle: fills at least this share of its minimum-area rectangle
 TRIANGLE_FILL = 0.88    # triangle: fills at least this share of its minimum enclosing triangle
 CUBE_RATIO = 1.2        # cube: longest / shortest of its three extents at most this
@@ -64,7 +65,8 @@ class Footprint:
         """round · rectangle · triangle · polygon · loop."""
         if self.hole_fraction > HOLE_FRACTION:
             return "loop"
-        if self.radial_deviation < ROUND_DEVIATION and self.axis_ratio > ROUND_AXES and self.vertices >= ROUND_CORNERS:
+        if self.axis_ratio > ROUND_AXES and (self.radial_deviation < ROUND_SURE or (
+                self.radial_deviation < ROUND_DEVIATION and self.vertices >= ROUND_CORNERS)):
             return "round"
         if self.rect_fill >= RECT_FILL:
             return "rectangle"
