@@ -188,7 +188,7 @@ def detect(views: Views, background: Views, params: PerceptionParams = Perceptio
             _set_model(c, side_cam, tz, side_fg, params)
         _share_side_pixels(cands, views.side, side_fg, side_cam, tz, fitted)
         for c in cands:
-            _fit(c, views.top, top_cam, side_cam, tz, params)
+            _fit(c, views.top, top_cam, side_cam, tz, params, profiles=fitted)
 
     objects = []
     for c in cands:
@@ -505,14 +505,15 @@ def top_uniformity(c: _Candidate, top_img: np.ndarray, cam: CameraModel, tz: flo
 
 
 def _fit(c: _Candidate, top_img: np.ndarray, top_cam: CameraModel, side_cam: CameraModel, tz: float,
-         params: PerceptionParams) -> None:
+         params: PerceptionParams, profiles: bool = True) -> None:
     """Height, side profile and footprint of one object: the solid that best explains both views.
 
     Tried: flat-topped (the footprint extruded), frustum, tapering to a point and domed. Only flat
     tops are tried for objects too low for a profile to mean anything, for footprints that are not
     convex and for long thin ones. Where silhouettes alone hardly tell the solids apart (a low
     pyramid seen from above at a slant looks like a low box), the top view decides: an evenly lit
-    top is one flat face.
+    top is one flat face. With ``profiles`` false only the flat solid is fitted (the first pass,
+    whose fits only serve to share the side view out).
     """
     c.fit = {}
     if not c.owned.any():
@@ -522,7 +523,8 @@ def _fit(c: _Candidate, top_img: np.ndarray, top_cam: CameraModel, side_cam: Cam
     c.height, c.profile, c.footprint, c.fit["flat"] = h, "flat", fp, score
     c.uniformity = top_uniformity(c, top_img, top_cam, tz, fp, h)
     (_, _), (w, l), _ = cv2.minAreaRect(np.column_stack(np.nonzero(fp)).astype(np.float32))
-    if h < params.min_profile_height or not c.convex or max(w, l) > params.max_profile_aspect * max(min(w, l), 1.0):
+    if (not profiles or h < params.min_profile_height or not c.convex
+            or max(w, l) > params.max_profile_aspect * max(min(w, l), 1.0)):
         return
     others = {}
     for profile in ("frustum", "tapered", "rounded"):
