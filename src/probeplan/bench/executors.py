@@ -77,14 +77,22 @@ class LocalExecutor(Executor):
         # spawn, not fork: the parent may hold threads (progress display) and renderer state
         # that a forked child must not inherit.
         pool = ProcessPoolExecutor(max_workers=min(self.workers, len(items)), mp_context=get_context("spawn"))
+        finished = False
         try:
             pending = {pool.submit(fn, item) for item in items}
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for fut in done:
                     yield fut.result()
+            finished = True
         finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+            if not finished:
+                # Interrupted: drop queued trials and stop running ones at once (their results could
+                # no longer be stored; the next run does them again). The pool has no public way to
+                # stop its workers, so they are terminated through its process table.
+                for proc in list((getattr(pool, "_processes", None) or {}).values()):
+                    proc.terminate()
+            pool.shutdown(wait=finished, cancel_futures=True)
 
 
 @executors.register("ray")
