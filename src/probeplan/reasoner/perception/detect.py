@@ -1,15 +1,16 @@
-"""Detect objects in the top and side views and measure them in metres.
+"""Detect objects in the top and side views and measure them in metres: the pipeline.
 
-The top view finds the objects: each connected region that differs from the
-empty table is one object, and its outline resampled onto the table plane is
-its footprint. The side view measures what the top view cannot, the height and
-the side profile: every object is modelled as its footprint extruded upwards,
-the model tells which side pixels the object could cover at which height, and
-side pixels are shared out between objects by a watershed seeded at each
-object's base (objects nearer the side camera are allowed to hide those behind).
-For a tall object off the top camera's axis the top view also sees its walls;
-once the height is known, the footprint keeps only the table points whose
-column is seen from above at both its foot and its top.
+1. Foreground against the empty table in both views (:mod:`.segment`).
+2. The top view finds the objects: one region per object, split where it holds
+   two colours; each region resampled onto the table plane is a first footprint.
+3. The side view measures what the top view cannot. Each object is modelled as
+   its footprint extruded upwards (:mod:`.candidate`); side pixels are shared out
+   between objects (:mod:`.side`); the solid that best explains each object's
+   pixels gives its height, side profile and corrected footprint (:mod:`.solids`).
+   This runs twice: the second pass shares the side view out with the solids the
+   first one fitted.
+4. Footprint, height and profile are measured and named (:mod:`.naming`), the
+   colour taken from the top view (:mod:`.colors`).
 """
 
 from __future__ import annotations
@@ -22,33 +23,14 @@ import numpy as np
 from ...lab.base import CameraModel, ProbeTarget, Views
 from ...model import Dimension, ProbeplanError
 from . import geometry as geo
+from .candidate import Candidate, set_model
 from .colors import Blend, Palette, default_palette, representative_colour, table_blend
 from .naming import Footprint, Measurements, dimension_and_shape, measure_footprint
-from .segment import SegmentParams, components, difference, fill_holes_smaller_than, split_by_colour
+from .params import PerceptionParams
+from .segment import components, difference, fill_holes_smaller_than, split_by_colour
+from .side import colour_features, share_side_pixels
+from .solids import fit
 
-
-@dataclass(frozen=True)
-class PerceptionParams:
-    segment: SegmentParams = SegmentParams()
-    min_area: float = 0.5e-4          # m²: smaller regions of the top view are not objects
-    min_thickness_px: float = 1.5     # thinner regions are edges of shadows or of the table, not objects
-    max_glint_hole: float = 4e-4      # m²: holes up to this size in a top-view region are glints, not holes
-    grid_res: float = 0.001           # m per cell of the footprint rasters
-    h_max: float = 0.40               # m: the tallest object looked for
-    min_profile_height: float = 0.004  # m: objects whose flat fit is lower are taken as flat (sheets, rods)
-    flat_top_uniformity: float = 0.85  # a top this evenly lit seen from above is flat …
-    flat_top_margin: float = 0.03     # … and another solid must match the side view this much better to win
-    profile_margin: float = 0.01      # otherwise a flat solid must match this much better to win
-    max_profile_aspect: float = 2.5   # footprints longer than this × their width are not cones, pyramids or spheres
-
-
-# Colour evidence in the side view compares chromaticity (shading-invariant: the side view sees walls
-# the top view does not, in darker shades of the same colour) and a little lightness; how close a match
-# must be, and by how much it must beat the next object's colour. Near-black pixels have no reliable
-# chromaticity and give no colour evidence.
-_COLOUR_MATCH = 10.0
-_COLOUR_MARGIN = 8.0
-_DARK = 60.0      # R + G + B below this: too dark for chromaticity
 
 Box = tuple[int, int, int, int]   # x0, y0, x1, y1 in pixels (x1, y1 exclusive)
 
@@ -108,37 +90,6 @@ def _rounded(d):
     return d
 
 
-# -- working state of one object while it is measured ----------------------------------------------
-
-@dataclass
-class _Candidate:
-    top_mask: np.ndarray
-    grid: geo.PlaneGrid
-    base: np.ndarray                   # top mask on the table plane (grid raster)
-    footprint: np.ndarray              # current footprint estimate (grid raster)
-    outline: np.ndarray = None         # world outline of the footprint (M × 2)
-    convex: bool = True
-    roi: geo.Roi = None                # side-view region its model can reach
-    levels: np.ndarray = None          # model heights tried, metres above the table
-    cover: np.ndarray = None           # side: least level index covering each roi pixel
-    h_upper: float = 0.0
-    owned: np.ndarray = None           # side pixels (roi) that show it
-    others: np.ndarray = None          # side pixels (roi) that show other objects
-    height: float = 0.0
-    profile: str = "flat"
-    fit: dict = field(default_factory=dict)   # profile → how well that solid matches the side view (Dice)
-    uniformity: float = 1.0            # how evenly its top is lit, seen from above
-    depth: float = 0.0                 # side-camera depth of its centroid
-    colour_feat: np.ndarray = None     # its colour in the top view (see colour_features)
-
-    @property
-    def centroid_xy(self) -> np.ndarray:
-        ys, xs = np.nonzero(self.footprint)
-        if len(xs) == 0:
-            ys, xs = np.nonzero(self.base)
-        return self.grid.world(np.column_stack([xs.mean(), ys.mean()]))[0]
-
-
 def _px_per_m2(cam: CameraModel, z: float) -> float:
     """Image pixels per square metre of the plane ``z`` around the image centre."""
     c = np.array([cam.width / 2, cam.height / 2])
@@ -185,10 +136,10 @@ def detect(views: Views, background: Views, params: PerceptionParams = Perceptio
     # from above (walls included), the second with the footprints and heights the first one fitted.
     for fitted in (False, True):
         for c in cands:
-            _set_model(c, side_cam, tz, side_fg, params)
-        _share_side_pixels(cands, views.side, side_fg, side_cam, tz, fitted)
+            set_model(c, side_cam, tz, side_fg, params)
+        share_side_pixels(cands, views.side, side_fg, side_cam, tz, fitted)
         for c in cands:
-            _fit(c, views.top, top_cam, side_cam, tz, params, profiles=fitted)
+            fit(c, views.top, top_cam, side_cam, tz, params, profiles=fitted)
 
     objects = []
     for c in cands:
@@ -211,7 +162,7 @@ def _top_regions(top_fg: np.ndarray, top_img: np.ndarray, density: float, params
     return out
 
 
-def _candidate(mask: np.ndarray, cam: CameraModel, tz: float, params: PerceptionParams) -> _Candidate | None:
+def _candidate(mask: np.ndarray, cam: CameraModel, tz: float, params: PerceptionParams) -> Candidate | None:
     cs, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     pts = np.vstack([c[:, 0] for c in cs]).astype(float) + geo.PIXEL_CENTRE
     xy = geo.plane_points(cam, pts, tz)[:, :2]
@@ -219,335 +170,10 @@ def _candidate(mask: np.ndarray, cam: CameraModel, tz: float, params: Perception
     base = grid.rectify(mask, cam, tz)
     if not base.any():
         return None
-    return _Candidate(mask, grid, base, base.copy())
+    return Candidate(mask, grid, base, base.copy())
 
 
-def _set_model(c: _Candidate, cam: CameraModel, tz: float, side_fg: np.ndarray, params: PerceptionParams) -> None:
-    """Model the object as its current footprint extruded upwards, up to the height the side view allows."""
-    fp = c.footprint if c.footprint.any() else c.base
-    area = fp.sum()
-    cs, _ = cv2.findContours(fp.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
-    hull_area = cv2.contourArea(cv2.convexHull(np.vstack([x[:, 0] for x in cs])))
-    c.convex = hull_area <= 0 or area / hull_area > 0.9
-    c.outline = geo.footprint_outline(fp, c.grid, convex=c.convex)
-    c.h_upper = _upper_height(c, cam, tz, side_fg, params.h_max)
-    c.levels = geo.height_levels(c.h_upper)
-    c.roi = geo.silhouette_roi(cam, c.outline, tz, c.h_upper)
-    c.cover = geo.cover_index(cam, c.outline, tz, c.levels, c.roi, convex=c.convex)
-
-
-def _upper_height(c: _Candidate, cam: CameraModel, tz: float, side_fg: np.ndarray, h_max: float) -> float:
-    """An upper bound of the height: where raising the model stops finding anything in the side view.
-
-    The model is raised in centimetre steps; each step adds a band of pixels above it, and once
-    two bands in a row are (nearly) empty, nothing of the object can be that high. Objects
-    behind it can keep the bands full, so this bounds the height from above, no more.
-    """
-    roi = geo.silhouette_roi(cam, c.outline, tz, h_max)
-    fg = roi.crop(side_fg)
-    prev = geo.prism_silhouette(cam, c.outline, tz, 0.0, roi, convex=c.convex)
-    last, empty = 0.0, 0
-    for h in np.arange(0.004, h_max + 1e-9, 0.01):
-        sil = geo.prism_silhouette(cam, c.outline, tz, float(h), roi, convex=c.convex)
-        band = sil & ~prev
-        n = np.count_nonzero(band)
-        # Near a cone's apex or a sphere's crown only a sliver of the band is filled: any sliver counts.
-        if n and np.count_nonzero(band & fg) >= max(3, 0.01 * n):
-            last, empty = float(h), 0
-        elif n:
-            empty += 1
-            if empty >= 2:
-                break
-        prev = sil
-    return min(h_max, last + 0.012)
-
-
-def colour_features(rgb: np.ndarray) -> np.ndarray:
-    """Per pixel (… × 3 sRGB): chromaticity r, g (× 100), lightness (× 0.15, 0–255 scale) and R + G + B."""
-    x = np.asarray(rgb, np.float32)
-    total = x.sum(-1)
-    out = np.empty(x.shape[:-1] + (4,), np.float32)
-    out[..., 0] = 100.0 * x[..., 0] / (total + 1.0)
-    out[..., 1] = 100.0 * x[..., 1] / (total + 1.0)
-    out[..., 2] = 0.15 * total / 3.0
-    out[..., 3] = total
-    return out
-
-
-def _seeds(cands: list[_Candidate], side_fg: np.ndarray, side_feat: np.ndarray) -> np.ndarray:
-    """Watershed markers: side pixels that surely show one object.
-
-    Two kinds of evidence: where its base stands (as seen from the side, where no nearer object
-    may hide it), and its colour as the top view saw it (a pixel inside the reach of several
-    objects whose colour clearly matches one of them). Each vetoes the other when they disagree;
-    for objects of one colour, only the first speaks.
-    """
-    H, W = side_fg.shape
-    # Work inside the box that holds every object's region: the rest of the image has no seeds.
-    box = geo.Roi(min(c.roi.x0 for c in cands), min(c.roi.y0 for c in cands),
-                  max(c.roi.x1 for c in cands), max(c.roi.y1 for c in cands))
-    fg = box.crop(side_fg)
-    feat = box.crop(side_feat)
-    shape = box.shape
-
-    def in_box(c: _Candidate, mask: np.ndarray) -> np.ndarray:
-        out = np.zeros(shape, bool)
-        out[c.roi.y0 - box.y0:c.roi.y1 - box.y0, c.roi.x0 - box.x0:c.roi.x1 - box.x0] = mask
-        return out
-
-    base = [in_box(c, c.cover == 0) for c in cands]
-    reach = [in_box(c, c.cover < len(c.levels)) & fg for c in cands]
-    dist = np.full((len(cands),) + shape, np.inf, np.float32)
-    bright = feat[..., 3] >= _DARK
-    for i, c in enumerate(cands):
-        if c.colour_feat[3] < _DARK:
-            continue
-        ok = reach[i] & bright
-        dist[i][ok] = np.linalg.norm(feat[ok][:, :3] - c.colour_feat[:3], axis=-1)
-    if len(cands) > 1:
-        two = np.partition(dist, 1, axis=0)
-        best, second = two[0], two[1]
-    else:
-        best, second = dist[0], np.full(shape, np.inf, np.float32)
-    owner = np.argmin(dist, axis=0)
-    with np.errstate(invalid="ignore"):
-        clear = (best < _COLOUR_MATCH) & ((second - best > _COLOUR_MARGIN) | np.isinf(second))
-
-    order = np.argsort([c.depth for c in cands])   # nearest the side camera first
-    erode = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (3, 3))
-    claimed = np.zeros(shape, np.int32)
-    hidden = np.zeros(shape, bool)
-    seeds = []
-    for i in order:
-        s = fg & base[i] & ~hidden
-        if np.count_nonzero(s) < 4:
-            s = reach[i] & ~hidden
-        s &= ~(clear & (owner != i))                      # colour says it is another object
-        s |= clear & (owner == i)                         # colour says it is this one
-        eroded = cv2.erode(s.astype(np.uint8), erode).astype(bool)
-        s = eroded if np.count_nonzero(eroded) >= 4 else s
-        seeds.append((i, s))
-        claimed += s
-        hidden |= reach[i]                                # what this one may hide from those behind it
-    markers = np.zeros((H, W), np.int32)
-    inner = box.crop(markers)
-    for i, s in seeds:
-        inner[s & (claimed == 1)] = 2 + i
-    return markers
-
-
-def _painted(cands: list[_Candidate], side_fg: np.ndarray, cam: CameraModel, tz: float) -> np.ndarray:
-    """Markers from the fitted objects drawn far to near, so that nearer objects hide those behind them."""
-    H, W = side_fg.shape
-    markers = np.zeros((H, W), np.int32)
-    for i in np.argsort([-c.depth for c in cands]):
-        c = cands[i]
-        outline = geo.footprint_outline(c.footprint, c.grid, convex=c.convex or c.profile != "flat")
-        if len(outline) < 3:
-            continue
-        sil = geo.solid_silhouette(cam, outline, tz, c.height, c.roi, c.profile, convex=c.convex or c.profile != "flat")
-        region = c.roi.crop(markers)
-        region[sil & c.roi.crop(side_fg)] = 2 + int(i)
-    return markers
-
-
-def _share_side_pixels(cands: list[_Candidate], side_img: np.ndarray, side_fg: np.ndarray,
-                       cam: CameraModel, tz: float, fitted: bool) -> None:
-    """Decide which side pixels show which object.
-
-    First from each object's visible base, by a watershed over the image; once the objects are
-    fitted, by drawing the fitted objects in depth order (the watershed then only fills in what no
-    fitted object covers).
-    """
-    H, W = side_fg.shape
-    erode = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (3, 3))
-    markers = _seeds(cands, side_fg, colour_features(side_img))
-    if fitted:
-        painted = _painted(cands, side_fg, cam, tz)
-        markers = np.where(painted > 0, painted, markers)
-    markers[~cv2.dilate(side_fg.astype(np.uint8), erode).astype(bool)] = 1
-    cv2.watershed(np.ascontiguousarray(side_img[:, :, ::-1]), markers)
-    # Watershed lines (-1) and background-won pixels inside the mask go to the neighbouring object.
-    lab = np.where(side_fg & (markers >= 2), markers, 0).astype(np.int32)
-    for _ in range(3):
-        missing = side_fg & (lab == 0)
-        if not missing.any():
-            break
-        grown = cv2.dilate(lab.astype(np.float32), erode).astype(np.int32)
-        lab[missing] = grown[missing]
-    for i, c in enumerate(cands):
-        region = c.roi.crop(lab)
-        c.owned = (region == 2 + i) & (c.cover < len(c.levels))
-        c.others = (region >= 2) & (region != 2 + i)
-
-
-def _walls_removed(c: _Candidate, cam: CameraModel, tz: float, h: float) -> np.ndarray:
-    """The footprint of a flat-topped object of height ``h``: table points seen from above at foot and top.
-
-    Off the top camera's axis a tall object shows its walls too; those points are seen at the
-    table but not at the height of the top face.
-    """
-    if h < 0.003:
-        return c.base
-    fp = c.base & c.grid.rectify(c.top_mask, cam, tz + h)
-    return fp if np.count_nonzero(fp) >= 0.25 * np.count_nonzero(c.base) else c.base
-
-
-def _model_footprint(c: _Candidate, cam: CameraModel, tz: float, profile: str, h: float) -> np.ndarray:
-    """The footprint the top view implies for a solid of this profile and height."""
-    if profile == "flat":
-        return _walls_removed(c, cam, tz, h)
-    if profile == "rounded" and h >= 0.003:
-        # The top camera sees a sphere's outline at its widest, half-way up, but stretched by 1 / cos θ
-        # away from the camera's axis (θ: the angle of its line of sight from the vertical): undo that.
-        mid = c.grid.rectify(c.top_mask, cam, tz + h / 2)
-        if np.count_nonzero(mid) < 0.25 * np.count_nonzero(c.base):
-            return c.base
-        ys, xs = np.nonzero(mid)
-        centre = np.array([xs.mean(), ys.mean()])
-        eye = geo.camera_centre(cam)
-        world = c.grid.world(centre[None, :])[0]
-        away = world - eye[:2]
-        dist = float(np.linalg.norm(away))
-        if dist < 1e-6:
-            return mid
-        u = away / dist
-        cos_t = (eye[2] - tz - h / 2) / float(np.hypot(dist, eye[2] - tz - h / 2))
-        A = np.eye(2) - (1.0 - cos_t) * np.outer(u, u)
-        M = np.hstack([A, (centre - A @ centre)[:, None]])
-        out = cv2.warpAffine(mid.view(np.uint8), M, (mid.shape[1], mid.shape[0]), flags=cv2.INTER_NEAREST)
-        return out.view(bool)
-    return _without_apex(c.base)   # a cone, pyramid or frustum is seen from above as its base
-
-
-def _without_apex(base: np.ndarray) -> np.ndarray:
-    """A cone's or pyramid's base from its outline seen from above.
-
-    Off the top camera's axis a tall apex is seen beyond the base, drawing the outline out into
-    a tip. Most bases are symmetric about their centre (discs, squares, rectangles, regular
-    polygons), and the tip is not: keeping what the outline and its reflection through the centre
-    of its largest inscribed circle share removes the tip and keeps the base.
-    """
-    dist = cv2.distanceTransform(np.pad(base.view(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
-    cy, cx = np.unravel_index(int(np.argmax(dist)), dist.shape)
-    M = np.array([[-1.0, 0.0, 2.0 * cx], [0.0, -1.0, 2.0 * cy]])
-    mirrored = cv2.warpAffine(base.view(np.uint8), M, (base.shape[1], base.shape[0]), flags=cv2.INTER_NEAREST).view(bool)
-    kept = base & mirrored
-    return kept if np.count_nonzero(kept) >= 0.5 * np.count_nonzero(base) else base
-
-
-def _fit_model(c: _Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float,
-               profile: str) -> tuple[float, float, np.ndarray]:
-    """(height, overlap, footprint) of the solid of this profile that best matches the object's side pixels.
-
-    Pixels other objects own are left out of the comparison: they may hide part of this one.
-    """
-    own = c.owned
-    free = ~c.others
-    near = np.ones((3, 3), np.uint8)
-    own_near = cv2.dilate(own.view(np.uint8), near).view(bool)
-    n_own = np.count_nonzero(own)
-    convex = c.convex or profile != "flat"
-
-    def score(h: float) -> tuple[float, float, np.ndarray]:
-        """(Dice overlap forgiving one pixel, exact Dice overlap, footprint) of the solid of height ``h``."""
-        fp = _model_footprint(c, top_cam, tz, profile, h)
-        outline = geo.footprint_outline(fp, c.grid, convex=convex)
-        if len(outline) < 3:
-            return -1.0, -1.0, fp
-        sil = geo.solid_silhouette(side_cam, outline, tz, h, c.roi, profile, convex=convex) & free
-        sil_near = cv2.dilate(sil.view(np.uint8), near).view(bool)
-        total = np.count_nonzero(sil) + n_own
-        if not total:
-            return 0.0, 0.0, fp
-        return ((np.count_nonzero(sil & own_near) + np.count_nonzero(own & sil_near)) / total,
-                2.0 * np.count_nonzero(sil & own) / total, fp)
-
-    # Coarse choice with the forgiving overlap: a thin thing is only a pixel or two wide, and a pixel of
-    # misregistration between the views must not read as height. Where heights explain the view about
-    # equally well (a thin thing lying along the line of sight), the lowest is taken.
-    top = max(c.h_upper, 0.004)
-    coarse = {round(float(h), 4): score(float(h)) for h in np.arange(0.0, top + 0.005, 0.004)}
-    best = max(v[0] for v in coarse.values())
-    h0 = min(h for h, v in coarse.items() if v[0] >= best - 0.01 * max(best, 1e-6))
-    # Then the exact overlap, within a step either side.
-    fine = {h: v for h, v in coarse.items() if abs(h - h0) <= 0.004 + 1e-9}
-    for h in np.arange(max(0.0, h0 - 0.004), h0 + 0.0045, 0.001):
-        key = round(float(h), 4)
-        if key not in fine:
-            fine[key] = score(key)
-    h = max(sorted(fine), key=lambda k: fine[k][1])
-    return h, fine[h][1], fine[h][2]
-
-
-def top_uniformity(c: _Candidate, top_img: np.ndarray, cam: CameraModel, tz: float, footprint: np.ndarray,
-                   h: float, scale: float = 1.0) -> float:
-    """Share of a flat top, seen from above, lit within a few percent of its median brightness.
-
-    The top is ``footprint`` scaled by ``scale`` about its centre, at height ``h``. A flat top is
-    one plane and is lit evenly (≈ 1); the faces of a pyramid, the slope of a cone and the curve
-    of a sphere are not.
-    """
-    outline = geo.footprint_outline(footprint, c.grid, convex=True)
-    if len(outline) < 3:
-        return 1.0
-    centre = outline.mean(0)
-    outline = centre + scale * (outline - centre)
-    uv = cam.project(np.column_stack([outline, np.full(len(outline), tz + h)])) - geo.PIXEL_CENTRE
-    face = np.zeros(c.top_mask.shape, np.uint8)
-    cv2.fillConvexPoly(face, np.round(uv * 16).astype(np.int32), 1, shift=4)
-    face = cv2.erode(face, np.ones((5, 5), np.uint8)).view(bool) & c.top_mask
-    if np.count_nonzero(face) < 20:
-        return 1.0
-    lum = top_img[face].astype(np.float32) @ np.array([0.299, 0.587, 0.114], np.float32)
-    med = float(np.median(lum))
-    return float(np.mean(np.abs(lum - med) <= 0.08 * med + 2.0))
-
-
-def _fit(c: _Candidate, top_img: np.ndarray, top_cam: CameraModel, side_cam: CameraModel, tz: float,
-         params: PerceptionParams, profiles: bool = True) -> None:
-    """Height, side profile and footprint of one object: the solid that best explains both views.
-
-    Tried: flat-topped (the footprint extruded), frustum, tapering to a point and domed. Only flat
-    tops are tried for objects too low for a profile to mean anything, for footprints that are not
-    convex and for long thin ones. Where silhouettes alone hardly tell the solids apart (a low
-    pyramid seen from above at a slant looks like a low box), the top view decides: an evenly lit
-    top is one flat face. With ``profiles`` false only the flat solid is fitted (the first pass,
-    whose fits only serve to share the side view out).
-    """
-    c.fit = {}
-    if not c.owned.any():
-        c.height, c.profile, c.footprint, c.uniformity = 0.0, "flat", c.base, 1.0
-        return
-    h, score, fp = _fit_model(c, top_cam, side_cam, tz, "flat")
-    c.height, c.profile, c.footprint, c.fit["flat"] = h, "flat", fp, score
-    c.uniformity = top_uniformity(c, top_img, top_cam, tz, fp, h)
-    (_, _), (w, l), _ = cv2.minAreaRect(np.column_stack(np.nonzero(fp)).astype(np.float32))
-    if (not profiles or h < params.min_profile_height or not c.convex
-            or max(w, l) > params.max_profile_aspect * max(min(w, l), 1.0)):
-        return
-    others = {}
-    for profile in ("frustum", "tapered", "rounded"):
-        others[profile] = _fit_model(c, top_cam, side_cam, tz, profile)
-        c.fit[profile] = others[profile][1]
-    if c.uniformity >= params.flat_top_uniformity:
-        # One evenly lit top: flat, unless another solid explains the side view clearly better.
-        best = max(others, key=lambda k: others[k][1])
-        if others[best][1] <= c.fit["flat"] + params.flat_top_margin:
-            return
-    else:
-        # Not one flat top. A frustum still has a smaller flat top in the middle, which must be seen.
-        h_f, _, fp_f = others["frustum"]
-        if top_uniformity(c, top_img, top_cam, tz, fp_f, h_f, scale=0.5) < params.flat_top_uniformity:
-            others.pop("frustum")
-        best = max(others, key=lambda k: others[k][1])
-        if others[best][1] < c.fit["flat"] - params.profile_margin:
-            return
-    c.height, c.footprint = others[best][0], others[best][2]
-    c.profile = best
-
-
-def _describe(c: _Candidate, views: Views, background: Views, palette: Palette) -> DetectedObject:
+def _describe(c: Candidate, views: Views, background: Views, palette: Palette) -> DetectedObject:
     fp: Footprint = measure_footprint(c.footprint, c.grid.res, (c.grid.x0, c.grid.y0))
     m = Measurements(fp, c.height, c.profile, {k: round(float(v), 4) for k, v in c.fit.items()}, round(c.uniformity, 4))
     dim, shape = dimension_and_shape(m)
