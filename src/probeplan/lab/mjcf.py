@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .flex import FlexModel
 from .geometry import GeomPart, ObjectModel
 from .spec import ObjectSpec
 from .world import CameraPose, LightPose
@@ -23,6 +24,9 @@ PAD_CONTYPE = 2
 #: Contact time constant: stiff enough that light pieces carrying large loads (a foam layer under the pad) do not
 #: sink into the table; the discrete integrator keeps such stiff contacts stable.
 CONTACT_SOLREF = "0.004 1"
+#: Flex contacts: the flex's vertices or nodes are light, and MuJoCo's soft contacts scale with the mass they move,
+#: so a near-rigid impedance keeps a pad pressing with arm-sized force from sinking into a soft flex.
+FLEX_SOLIMP = "0.95 0.99 0.001"
 #: A grasp is a weld; the objects' pieces are light, so it needs a short time constant to carry arm-sized loads.
 GRASP_SOLREF = "0.002 1"
 
@@ -153,6 +157,46 @@ def add_object(x: Xml, spec: ObjectSpec, model: ObjectModel, prefix: str, pos, y
     return names
 
 
+def add_flex_object(x: Xml, spec: ObjectSpec, model: FlexModel, prefix: str, pos, yaw: float) -> list[str]:
+    """Add a flex object as one flexcomp placed and turned like the object; return the names of its bodies.
+
+    flexcomp makes a body with three slides for every vertex (shells) or lattice node (solids); those
+    bodies carry all the object's motion, so there is no root body and no free joint.
+    """
+    mat = f"{prefix}_mat"
+    a = spec.appearance
+    x.assets.append(f'<material name="{mat}" rgba="{f(a.rgba)}" specular="{a.specular:.6g}" '
+                    f'shininess="{a.shininess:.6g}" reflectance="{a.reflectance:.6g}"/>')
+    shape = ""
+    if model.kind == "grid":
+        shape = f'type="grid" count="{" ".join(str(c) for c in model.count)}" spacing="{f(model.spacing)}"'
+    elif model.kind == "direct":
+        shape = f'type="direct" point="{f(model.points)}" element="{" ".join(str(int(i)) for i in np.ravel(model.elements))}"'
+    else:
+        mesh = f"{prefix}_surface"
+        x.assets.append(f'<mesh name="{mesh}" vertex="{f(model.points)}" '
+                        f'face="{" ".join(str(int(i)) for i in np.ravel(model.elements))}"/>')
+        shape = f'type="mesh" mesh="{mesh}" origin="{f(model.origin)}"'
+    flexpos = (0.0, 0.0, 0.0) if model.kind in ("direct", "mesh") else model.origin
+    dof = f' dof="{model.dof}"' if model.dof != "full" else ""
+    cells = f' cellcount="{" ".join(str(c) for c in model.cellcount)}"' if model.dof != "full" else ""
+    elastic = f'young="{model.young:.6g}" poisson="{model.poisson:.6g}" damping="{model.damping:.6g}"'
+    if model.dim == 2:
+        elastic += f' thickness="{model.thickness:.6g}" elastic2d="both"'
+    if model.yield_strain > 0:
+        elastic += f' yield="{model.yield_strain:.6g}"'
+    fric = spec.material.friction
+    place = np.asarray(pos, float) + _rotz(yaw) @ np.asarray(flexpos, float)
+    x.bodies.append(
+        f'<flexcomp name="{prefix}" {shape} dim="{model.dim}" pos="{f(place)}" quat="{f(yaw_quat(yaw))}" radius="{model.radius:.6g}" '
+        f'mass="{model.mass:.6g}" material="{mat}" group="{GROUP_OBJECT}" flatskin="{str(model.flatskin).lower()}"{dof}{cells}>'
+        f'<contact contype="{OBJ_CONTYPE}" conaffinity="{OBJ_CONAFFINITY}" condim="{model.condim}" '
+        f'friction="{fric:.6g} 0.005 0.0001" solref="{CONTACT_SOLREF}" solimp="{FLEX_SOLIMP}" selfcollide="{model.selfcollide}"/>'
+        f'<elasticity {elastic}/>'
+        f'</flexcomp>')
+    return model.body_names(prefix)
+
+
 def _rotz(yaw: float) -> np.ndarray:
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
@@ -233,7 +277,7 @@ def _end_effector(x: Xml, name: str, home, cfg: dict, pad_collides: bool, role: 
                            f'forcerange="{f(-lim, lim)}"/>')
 
 
-def station_xml(cfg: dict, spec: ObjectSpec, model: ObjectModel, cams: dict[str, CameraPose], lights: list[LightPose],
+def station_xml(cfg: dict, spec: ObjectSpec, model: ObjectModel | FlexModel, cams: dict[str, CameraPose], lights: list[LightPose],
                 homes: dict[str, np.ndarray], grasp_bodies: dict[str, int], pad: bool,
                 roles: dict[str, str], side_grasp: tuple[str, ...] = (), place=((0.0, 0.0), 0.0)) -> tuple[str, list[str]]:
     """The station with one object (free on the table, long side along x) and two end effectors."""
@@ -242,10 +286,21 @@ def station_xml(cfg: dict, spec: ObjectSpec, model: ObjectModel, cams: dict[str,
     t = dict(st["table"])
     _environment(x, t, cams, lights, cfg["table"]["rgba"], cfg["table"]["friction"])
     (dx, dy), yaw = place
-    names = add_object(x, spec, model, "obj", (dx, dy, t["height"]), yaw, free=True)
+    if isinstance(model, FlexModel):
+        names = add_flex_object(x, spec, model, "obj", (dx, dy, t["height"]), yaw)
+    else:
+        names = add_object(x, spec, model, "obj", (dx, dy, t["height"]), yaw, free=True)
     for ee, home in homes.items():
         _end_effector(x, ee, home, cfg, pad_collides=pad and ee == "ee_a", role=roles[ee], side_grasp=ee in side_grasp)
-    for ee, body in grasp_bodies.items():
-        x.equality.append(f'<weld name="grasp_{ee}" body1="{ee}" body2="{names[body]}" active="false" solref="{GRASP_SOLREF}" solimp="0.99 0.9999 0.001"/>')
+    if isinstance(model, FlexModel):
+        # A flex grasp connects the gripper to each flex body its fingers close on; which ones is decided
+        # when the gripper closes (see probing), so every body gets an inactive connection here.
+        for ee in grasp_bodies:
+            for k, body in enumerate(names):
+                x.equality.append(f'<connect name="grasp_{ee}_{k}" body1="{ee}" body2="{body}" anchor="0 0 0" '
+                                  f'active="false" solref="{GRASP_SOLREF}" solimp="0.99 0.9999 0.001"/>')
+    else:
+        for ee, body in grasp_bodies.items():
+            x.equality.append(f'<weld name="grasp_{ee}" body1="{ee}" body2="{names[body]}" active="false" solref="{GRASP_SOLREF}" solimp="0.99 0.9999 0.001"/>')
     img = cfg["image"]
     return _assemble("station", x, img["width"], img["height"], cfg["simulation"]["timestep"], cfg["ambient"]), names

@@ -31,7 +31,8 @@ import numpy as np
 
 from ..model import ProbeAction, ProbeplanError
 from .base import PHASES, ProbeRecord, ProbeTarget, SensingSeries
-from .geometry import deformable_model
+from .flex import FlexModel, flex_model, grasp_region
+from .geometry import ObjectModel, deformable_model
 from .mjcf import EE_JOINTS, GROUP_OBJECT, GROUP_ROBOT, station_xml
 from .spec import ObjectSpec
 from .world import camera_poses, light_poses, rng_for
@@ -87,7 +88,10 @@ class Station:
 
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
         sim = cfg["simulation"]
-        self.objm = deformable_model(spec, sim["rod_segments"], sim["sheet_strips"], sim["solid_layers"])
+        # The material model decides how the object is simulated; everything after this runs the same for both.
+        self.flex = spec.material.model == "flex" and not spec.material.rigid
+        self.objm: FlexModel | ObjectModel = (flex_model(spec) if self.flex else
+                                         deformable_model(spec, sim["rod_segments"], sim["sheet_strips"], sim["solid_layers"]))
         st = cfg["station"]
         self.table_h = float(st["table"]["height"])
         cams = camera_poses(st["cameras"], cfg["jitter"], rng_for(seed, "station_cameras"))
@@ -112,7 +116,13 @@ class Station:
         self._ee_body = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, ee) for ee in EES}
         self._obj_bodies = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in self.body_names])
         self._is_obj_geom = np.isin(m.geom_bodyid, self._obj_bodies)
-        self._weld = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}") for ee in self.grasp_bodies}
+        if self.flex:
+            self._weld = {}
+            self._grips = {ee: [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}_{k}")
+                                for k in range(len(self.body_names))] for ee in self.grasp_bodies}
+        else:
+            self._weld = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}") for ee in self.grasp_bodies}
+            self._grips = {ee: [eq] for ee, eq in self._weld.items()}
 
     # ------------------------------------------------------------------ where to act
 
@@ -141,6 +151,10 @@ class Station:
         # A gripper closes on the piece of the object nearest its fingertips, if any is within reach.
         self.grasp_bodies: dict[str, int] = {}
         if self.action is ProbeAction.PUSH:
+            return
+        if self.flex:
+            # which flex bodies the fingers hold is decided when they close, from where the flex then is
+            self.grasp_bodies = {ee: -1 for ee in self.grasp_points}
             return
         ex, ey, ez = self.objm.extents
         c, s_ = math.cos(-self.place_yaw), math.sin(-self.place_yaw)
@@ -239,6 +253,9 @@ class Station:
         import mujoco
 
         m, d = self.model, self.data
+        if self.flex:
+            self._grasp_flex()
+            return
         for ee, eq in self._weld.items():
             b1, b2 = m.eq_obj1id[eq], m.eq_obj2id[eq]
             q1inv = np.zeros(4)
@@ -250,9 +267,29 @@ class Station:
             m.eq_data[eq, 6:10] = rel
             d.eq_active[eq] = 1
 
+    def _grasp_flex(self) -> None:
+        """Close each gripper on the flex bodies inside its fingers' reach, holding them where they are in its frame."""
+        m, d = self.model, self.data
+        for ee, eqs in self._grips.items():
+            centre, half = grasp_region("side" if self.action is ProbeAction.FOLD and ee == "ee_b" else "top")
+            b1 = self._ee_body[ee]
+            R = d.xmat[b1].reshape(3, 3)
+            for eq in eqs:
+                b2 = m.eq_obj2id[eq]
+                local = R.T @ (d.xpos[b2] - d.xpos[b1])
+                if np.all(np.abs(local - centre) <= half):
+                    m.eq_data[eq, 0:3] = local      # connect anchor in the gripper's frame
+                    m.eq_data[eq, 3:6] = 0.0        # ... and in the flex body's frame: the vertex (node) itself
+                    d.eq_active[eq] = 1
+
     def _release(self) -> None:
-        for eq in self._weld.values():
-            self.data.eq_active[eq] = 0
+        for eqs in self._grips.values():
+            for eq in eqs:
+                self.data.eq_active[eq] = 0
+
+    def _grippers_closed(self) -> float:
+        """How many grippers hold something (0–2)."""
+        return float(sum(any(self.data.eq_active[eq] for eq in eqs) for eqs in self._grips.values()))
 
     # ------------------------------------------------------------------ running
 
@@ -271,7 +308,8 @@ class Station:
             problem = "the state became NaN"
         else:
             speed = float(np.max(np.linalg.norm(d.cvel[self._obj_bodies, 3:], axis=1)))
-            root = d.xpos[self._obj_bodies[0]]
+            # a chain is where its first piece is; a flex is where its bodies are on average
+            root = d.xpos[self._obj_bodies].mean(axis=0) if self.flex else d.xpos[self._obj_bodies[0]]
             if speed > lim["max_speed"]:
                 problem = f"a part moved at {speed:.1f} m/s (limit {lim['max_speed']})"
             elif np.linalg.norm(root[:2]) > lim["max_escape"] or root[2] < self.table_h - 0.05:
@@ -279,6 +317,9 @@ class Station:
             elif d.ncon:
                 con = d.contact[: d.ncon]
                 mine = self._is_obj_geom[con.geom1] | self._is_obj_geom[con.geom2]
+                if self.flex:
+                    # a flex has no geoms: its contacts carry geom id -1 on its side and name the flex instead
+                    mine = np.any(con.flex >= 0, axis=1)
                 if np.any(mine):
                     depth = float(-np.min(con.dist[mine]))
                     if depth > lim["max_penetration"]:
@@ -326,7 +367,7 @@ class Station:
                     extra["cmd_x"].append(cmd[0]), extra["cmd_y"].append(cmd[1]), extra["cmd_z"].append(cmd[2])
                     extra["torque"].append(float(np.linalg.norm(d.actuator_force[a[3:]])))
                     extra["other_force"].append(float(np.linalg.norm(d.actuator_force[self._act[other][:3]])))
-                    extra["grippers_closed"].append(float(sum(d.eq_active[eq] for eq in self._weld.values())))
+                    extra["grippers_closed"].append(self._grippers_closed())
                     phases.append(seg.phase)
             self._check(t)
             if seg.phase == "settle":

@@ -52,6 +52,9 @@ class ModelRenderer:
         opt.geomgroup[4:] = 0
         for g in hidden_groups:
             opt.geomgroup[g] = 0
+        # flex objects are drawn by their skin alone, in the same groups as geoms
+        opt.flexgroup[:] = opt.geomgroup[:]
+        opt.flags[mujoco.mjtVisFlag.mjVIS_FLEXEDGE] = 0
         self._cam.fixedcamid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
         mujoco.mjv_updateScene(self.model, data, opt, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
         mujoco.mjr_render(self._rect, self._scene, self._ctx)

@@ -55,7 +55,11 @@ SHAPE_DIMENSION: dict[str, Dimension] = {
 TOP_FIELDS = {"name", "description", "geometry", "appearance", "material"}
 APPEARANCE_FIELDS = {"rgba", "specular", "shininess", "reflectance"}
 RIGID_FIELDS = {"rigid", "mass", "friction"}
-DEFORMABLE_FIELDS = {"young_modulus", "damping", "yield_strain", "mass", "friction", "poisson"}
+DEFORMABLE_FIELDS = {"young_modulus", "damping", "yield_strain", "mass", "friction", "poisson", "model"}
+#: How a deformable object is simulated when probed: rigid pieces joined by springs (the default), or a flex.
+MATERIAL_MODELS = ("chain", "flex")
+#: Shapes the flex model builds (2D shells and solids); the others stay with the chain model.
+FLEX_SHAPES = ("sheet", "disc", "box", "cylinder", "cone", "sphere")
 
 
 @dataclass(frozen=True)
@@ -135,6 +139,7 @@ class Material:
     yield_strain: float = 0.0
     friction: float = 0.8
     poisson: float = 0.3
+    model: str = "chain"      # chain | flex: how the probing station simulates a deformable object
 
 
 @dataclass(frozen=True)
@@ -246,6 +251,8 @@ def _material(where: str, data: dict) -> Material:
     mass = _number(where, "material.mass", data["mass"])
     friction = _number(where, "material.friction", data.get("friction", 0.8))
     if data.get("rigid") is True:
+        if "model" in data:
+            raise _err(where, "field 'material.model' applies to deformable materials; a rigid object is one body")
         _unknown(where, "material.", data, RIGID_FIELDS)
         return Material(mass=mass, rigid=True, friction=friction)
     if "rigid" in data and data["rigid"] is not False:
@@ -256,6 +263,9 @@ def _material(where: str, data: dict) -> Material:
     poisson = _number(where, "material.poisson", data.get("poisson", 0.3), allow_zero=True)
     if poisson >= 0.5:
         raise _err(where, f"field 'material.poisson' must be below 0.5, got {poisson}")
+    model = data.get("model", "chain")
+    if model not in MATERIAL_MODELS:
+        raise _err(where, f"unknown material model {model!r} in 'material.model' (known: {', '.join(MATERIAL_MODELS)})")
     return Material(
         mass=mass,
         young_modulus=_number(where, "material.young_modulus", data["young_modulus"]),
@@ -263,6 +273,7 @@ def _material(where: str, data: dict) -> Material:
         yield_strain=_number(where, "material.yield_strain", data.get("yield_strain", 0.0), allow_zero=True),
         friction=friction,
         poisson=poisson,
+        model=model,
     )
 
 
@@ -276,11 +287,17 @@ def parse_spec(data: Any, where: str, default_name: str) -> ObjectSpec:
         raise _err(where, f"field 'name' must be a non-empty string, got {name!r}")
     if "material" not in data:
         raise _err(where, "missing field 'material'")
+    geometry = _geometry(where, _mapping(where, "geometry", data.get("geometry")))
+    appearance = _appearance(where, _mapping(where, "appearance", data.get("appearance")))
+    material = _material(where, _mapping(where, "material", data.get("material")))
+    if material.model == "flex" and geometry.shape not in FLEX_SHAPES:
+        raise _err(where, f"'material.model: flex' cannot build a {geometry.shape} (flex shapes: {', '.join(FLEX_SHAPES)}); "
+                          "use the chain model")
     return ObjectSpec(
         name=name,
-        geometry=_geometry(where, _mapping(where, "geometry", data.get("geometry"))),
-        appearance=_appearance(where, _mapping(where, "appearance", data.get("appearance"))),
-        material=_material(where, _mapping(where, "material", data.get("material"))),
+        geometry=geometry,
+        appearance=appearance,
+        material=material,
         description=str(data.get("description", "")),
         source=where,
     )
