@@ -85,4 +85,7 @@ def _upper_height(c: Candidate, cam: CameraModel, tz: float, side_fg: np.ndarray
             if empty >= 2:
                 break
         prev = sil
-    return min(h_max, last + 0.012)
+    # The bands are the back edge of a prism's top; an apex over the footprint's middle stands up to about
+    # half the footprint higher (times the slant of the side camera, less than 1) than the band it fills.
+    half = 0.5 * float(np.ptp(c.outline, axis=0).max()) if len(c.outline) else 0.0
+    return min(h_max, last + 0.012 + min(half, 0.1))
