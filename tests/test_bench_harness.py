@@ -28,7 +28,7 @@ class ArithBenchmark(Benchmark):
     name = "arith"
     title = "Arithmetic"
     paper_ref = "none"
-    offline_methods = ("square", "slow", "flaky")
+    offline_methods = ("square", "slow", "flaky", "stuck")
 
     def cases(self, opts: SweepOptions) -> list[str]:
         return [str(n) for n in (opts.instances or (1, 2, 3))]
@@ -36,6 +36,8 @@ class ArithBenchmark(Benchmark):
     def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
         if trial.method == "slow":
             time.sleep(0.4)
+        if trial.method == "stuck" and trial.case == "3":
+            time.sleep(60)
         if trial.method == "flaky" and trial.index == 1 and not Path(os.environ.get("ARITH_FIXED", "/nonexistent")).exists():
             raise ProbeplanError("flaky trial fails until ARITH_FIXED exists")
         return {"value": int(trial.case) * 1000 + trial.index, "seed_mod": trial.seed % 97, "pid": os.getpid(),
@@ -156,6 +158,35 @@ def test_a_killed_run_keeps_every_finished_trial_and_resumes(tmp_path):
                     progress=False)
     assert res.runs[0].reused == len(kept) and res.runs[0].ran == 15 - len(kept)
     assert len(read_records(store)) == 15
+
+
+INTERRUPT_SCRIPT = """
+import sys
+from pathlib import Path
+import test_bench_harness
+from probeplan.bench.benchmark import SweepOptions
+from probeplan.bench.harness import run_sweep
+try:
+    run_sweep(["arith"], SweepOptions(trials=3, seed=7, methods=("stuck",)), Path(sys.argv[1]), workers=2,
+              progress=False)
+except KeyboardInterrupt:
+    sys.exit(130)
+"""
+
+
+def test_an_interrupted_run_stops_its_workers_at_once(tmp_path):
+    env = dict(os.environ, PYTHONPATH=str(HERE) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    proc = subprocess.Popen([sys.executable, "-c", INTERRUPT_SCRIPT, str(tmp_path)], env=env)
+    store = tmp_path / STORE_NAME
+    deadline = time.time() + 60
+    while time.time() < deadline and (not store.exists() or len(read_records(store)) < 6):
+        time.sleep(0.1)                      # cases 1 and 2 finish, both workers then hang on case 3
+    assert len(read_records(store)) == 6
+    os.kill(proc.pid, signal.SIGINT)
+    start = time.time()
+    assert proc.wait(timeout=30) == 130
+    assert time.time() - start < 15          # not the 60 s a hanging trial would take
+    assert len(read_records(store)) == 6
 
 
 def test_ray_executor_without_ray_is_a_clear_error(monkeypatch, tmp_path):
