@@ -74,6 +74,10 @@ def test_local_and_ray_executors_give_the_same_results(tmp_path, local_ray):
     # a resumed run on Ray reuses every finished trial
     again = run_sweep(["planning"], opts, tmp_path / "ray", executor="ray", progress=False)
     assert (again.runs[0].ran, again.runs[0].reused) == (0, 6)
+    # the same Ray workers serve a new sweep (their private directories of the last one are gone)
+    other = run_sweep(["planning"], SweepOptions(trials=2, instances=(8,), seed=4), tmp_path / "ray2",
+                      executor="ray", progress=False)
+    assert [r["result"]["final_case"] for r in other.runs[0].records] == ["success", "success"]
 
 
 def _planning_cassette(src: Path, dest: Path) -> None:

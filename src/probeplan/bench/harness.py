@@ -32,7 +32,7 @@ _private_cwd: str | None = None
 
 
 def _isolate_worker(driver_pid: int, base: str) -> None:
-    """Give a worker process a working directory of its own (once).
+    """Give a worker process a working directory of its own (once per sweep).
 
     Some tools write scratch files into the current directory (Fast Downward's
     translator writes ``output.sas`` there while it runs), so workers sharing
@@ -41,7 +41,10 @@ def _isolate_worker(driver_pid: int, base: str) -> None:
     removes ``base`` when the sweep ends.
     """
     global _private_cwd
-    if _private_cwd is None and os.getpid() != driver_pid:
+    if os.getpid() == driver_pid:
+        return
+    # A long-lived worker (Ray's) may serve several sweeps: move again when the last sweep removed its directory.
+    if _private_cwd is None or not _private_cwd.startswith(base + os.sep) or not os.path.isdir(_private_cwd):
         Path(base).mkdir(parents=True, exist_ok=True)
         _private_cwd = tempfile.mkdtemp(prefix=f"worker{os.getpid()}-", dir=base)
         os.chdir(_private_cwd)
