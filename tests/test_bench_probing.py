@@ -85,7 +85,7 @@ def test_llm_robot_variant_on_paper_and_user_objects(tmp_path):
     assert by["cable"]["correct"] is True and by["sheet"]["correct"] is None
     assert by["sheet"]["action"] == "fold" and by["sheet"]["decided"] == "is_plastic"
     report = (tmp_path / "user" / "report.md").read_text()
-    assert "| cable | is_bendable | 100.00 |" in report and "| sheet | (unknown) | is_plastic ×1 |" in report
+    assert "| cable | is_bendable | 1 | 100.00 |" in report and "| sheet | (unknown) | 1 | is_plastic ×1 |" in report
 
 
 def test_measured_prober_on_a_lookalike_pair(tmp_path):

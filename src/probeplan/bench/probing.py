@@ -203,6 +203,7 @@ class ProbingBenchmark(Benchmark):
             row: list = [c, truth[c].value if c in truth else "(unknown)"]
             for m in methods:
                 rs = [r for r in records if r["method"] == m and r["case"] == c]
+                row.append(len(rs))
                 if c in truth:
                     row.append(self._accuracy(records, m, {c})[0])
                 else:
@@ -212,7 +213,8 @@ class ProbingBenchmark(Benchmark):
                         counts[d] = counts.get(d, 0) + 1
                     row.append(", ".join(f"{k} ×{v}" for k, v in sorted(counts.items())))
             rows.append(row)
-        s.tables.append(Table(f"Your objects ({opts.objects_dir})", ["object", "truth"] + methods, rows,
+        cols = ["object", "truth"] + [c for m in methods for c in (f"{m}: trials", m)]
+        s.tables.append(Table(f"Your objects ({opts.objects_dir})", cols, rows,
                               note=f"Accuracy % where {TRUTH_FILE} gives the truth; otherwise what was decided, "
                                    "with counts."))
         s.metrics["overall"] = {m: {"accuracy": self._accuracy(records, m, set(truth))[0]} for m in methods}
