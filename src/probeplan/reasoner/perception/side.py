@@ -16,24 +16,24 @@ from ...lab.base import CameraModel
 from . import geometry as geo
 from .candidate import Candidate
 
-# Colour evidence in the side view compares chromaticity (shading-invariant: the side view sees walls
-# the top view does not, in darker shades of the same colour) and a little lightness; how close a match
-# must be, and by how much it must beat the next object's colour. Near-black pixels have no reliable
-# chromaticity and give no colour evidence.
+# Colour evidence in the side view compares chromaticity only: the side view sees walls the top view
+# does not, in other shades of the same colour, so lightness says nothing (a white object's shaded wall
+# is as light as a gray one's top). How close a match must be, and by how much it must beat the next
+# object's colour. Near-black pixels have no reliable chromaticity and give no colour evidence; objects
+# of one chromaticity (white, gray, black) give none between each other.
 _COLOUR_MATCH = 10.0
 _COLOUR_MARGIN = 8.0
 _DARK = 60.0      # R + G + B below this: too dark for chromaticity
 
 
 def colour_features(rgb: np.ndarray) -> np.ndarray:
-    """Per pixel (… × 3 sRGB): chromaticity r, g (× 100), lightness (× 0.15, 0–255 scale) and R + G + B."""
+    """Per pixel (… × 3 sRGB): chromaticity r, g (× 100) and R + G + B."""
     x = np.asarray(rgb, np.float32)
     total = x.sum(-1)
-    out = np.empty(x.shape[:-1] + (4,), np.float32)
+    out = np.empty(x.shape[:-1] + (3,), np.float32)
     out[..., 0] = 100.0 * x[..., 0] / (total + 1.0)
     out[..., 1] = 100.0 * x[..., 1] / (total + 1.0)
-    out[..., 2] = 0.15 * total / 3.0
-    out[..., 3] = total
+    out[..., 2] = total
     return out
 
 
@@ -61,12 +61,12 @@ def _seeds(cands: list[Candidate], side_fg: np.ndarray, side_feat: np.ndarray) -
     base = [in_box(c, c.cover == 0) for c in cands]
     reach = [in_box(c, c.cover < len(c.levels)) & fg for c in cands]
     dist = np.full((len(cands),) + shape, np.inf, np.float32)
-    bright = feat[..., 3] >= _DARK
+    bright = feat[..., 2] >= _DARK
     for i, c in enumerate(cands):
-        if c.colour_feat[3] < _DARK:
+        if c.colour_feat[2] < _DARK:
             continue
         ok = reach[i] & bright
-        dist[i][ok] = np.linalg.norm(feat[ok][:, :3] - c.colour_feat[:3], axis=-1)
+        dist[i][ok] = np.linalg.norm(feat[ok][:, :2] - c.colour_feat[:2], axis=-1)
     if len(cands) > 1:
         two = np.partition(dist, 1, axis=0)
         best, second = two[0], two[1]
@@ -85,6 +85,10 @@ def _seeds(cands: list[Candidate], side_fg: np.ndarray, side_feat: np.ndarray) -
         s = fg & base[i] & ~hidden
         if np.count_nonzero(s) < 4:
             s = reach[i] & ~hidden
+        if np.count_nonzero(s) < 4:
+            # Everything of it could be hidden by nearer objects, yet something of it shows: a thin
+            # thing in front hides only a strip of what stands behind it.
+            s = fg & base[i]
         s &= ~(clear & (owner != i))                      # colour says it is another object
         s |= clear & (owner == i)                         # colour says it is this one
         eroded = cv2.erode(s.astype(np.uint8), erode).astype(bool)
