@@ -64,6 +64,7 @@ class FlexModel:
     count: tuple[int, int, int] = (1, 1, 1)    # grid points per axis
     spacing: tuple[float, float, float] = (0.0, 0.0, 0.0)
     radius: float = 0.001
+    margin: float = 0.0                        # contacts act this far out; the flex rests this high
     mass: float = 0.0
     young: float = 0.0
     poisson: float = 0.3
@@ -206,8 +207,10 @@ def flex_model(spec: ObjectSpec, settings: dict[str, Any] | None = None) -> Flex
     g, mat = spec.geometry, spec.material
     if g.shape not in FLEX_SHAPES:
         raise ValueError(f"the flex model cannot build a {g.shape}")
+    margin = float(cfg["contact"]["margin"])
     common = dict(mass=mat.mass, young=mat.young_modulus, poisson=mat.poisson, damping=mat.damping,
-                  yield_strain=mat.yield_strain, condim=int(cfg["contact"]["condim"]), extents=g.extents())
+                  yield_strain=mat.yield_strain, condim=int(cfg["contact"]["condim"]), margin=margin,
+                  extents=g.extents())
     if g.shape in FLEX_SHELLS:
         sh = cfg["sheet"]
         t = g.thickness
@@ -216,27 +219,27 @@ def flex_model(spec: ObjectSpec, settings: dict[str, Any] | None = None) -> Flex
         if g.shape == "sheet":
             nx = _odd_count(g.length, sh["spacing"], sh["min_points"], sh["max_points"])
             ny = _odd_count(g.width, sh["spacing"], sh["min_points"], sh["max_points"])
-            count, spacing, origin = (nx, ny, 1), (g.length / (nx - 1), g.width / (ny - 1), 1.0), (0.0, 0.0, radius)
+            count, spacing, origin = (nx, ny, 1), (g.length / (nx - 1), g.width / (ny - 1), 1.0), (0.0, 0.0, radius + margin)
             return FlexModel(kind="grid", points=grid_points(count, spacing, origin), elements=None, origin=origin,
                              count=count, spacing=spacing, **shell)
         rings = min(max(int(round(g.diameter / 2 / sh["spacing"])), 1), 3)
         pts, tris = disc_mesh(g.diameter / 2, rings)
-        return FlexModel(kind="direct", points=pts + [0, 0, radius], elements=tris, origin=(0.0, 0.0, 0.0), **shell)
+        return FlexModel(kind="direct", points=pts + [0, 0, radius + margin], elements=tris, origin=(0.0, 0.0, 0.0), **shell)
     so = cfg["solid"]
     solid = dict(dim=3, radius=float(so["radius"]), dof=str(so["dof"]), cellcount=tuple(int(c) for c in so["cellcount"]),
                  selfcollide="none", **common)
-    r = solid["radius"]
+    lift = solid["radius"] + margin            # the rest shape's bottom vertices sit this high, at contact
     if g.shape == "box":
         count = tuple(min(max(int(round(s / so["spacing"])) + 1, so["min_points"]), so["max_points"]) for s in g.size)
         spacing = tuple(s / (n - 1) for s, n in zip(g.size, count))
-        origin = (0.0, 0.0, g.size[2] / 2 + r)
+        origin = (0.0, 0.0, g.size[2] / 2 + lift)
         return FlexModel(kind="grid", points=grid_points(count, spacing, origin), elements=None, origin=origin,
                          count=count, spacing=spacing, flatskin=True, **solid)  # type: ignore[arg-type]
     height = g.extents()[2]
     levels = min(max(int(round(height / so["spacing"])) + 1, so["min_points"]), so["max_points"])
     pts, faces = revolved_surface(_profile(spec, levels), int(so["ring_points"]))
-    pts = pts + [0, 0, r]
-    return FlexModel(kind="mesh", points=pts, elements=faces, origin=(0.0, 0.0, height / 2 + r), **solid)  # type: ignore[arg-type]
+    pts = pts + [0, 0, lift]
+    return FlexModel(kind="mesh", points=pts, elements=faces, origin=(0.0, 0.0, height / 2 + lift), **solid)  # type: ignore[arg-type]
 
 
 def grasp_region(style: str, settings: dict[str, Any] | None = None) -> tuple[np.ndarray, np.ndarray]:

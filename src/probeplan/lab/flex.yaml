@@ -22,6 +22,10 @@ solid:                      # boxes, cylinders, cones, spheres: 3D solids
 
 contact:
   condim: 3
+  # Contacts start to act this far out. A pad that arrives fast (a push's release first drives it back
+  # toward full depth) is caught before it sinks into the light vertices; the object rests this high above
+  # the table, too little to see.
+  margin: 0.001
 
 # Grasping a flex object: a closed gripper connects itself to every flex body (vertex, or lattice node)
 # inside its fingers' reach, a box in the gripper's frame (centre and half sizes). A gripper whose reach

@@ -191,7 +191,7 @@ def add_flex_object(x: Xml, spec: ObjectSpec, model: FlexModel, prefix: str, pos
         f'<flexcomp name="{prefix}" {shape} dim="{model.dim}" pos="{f(place)}" quat="{f(yaw_quat(yaw))}" radius="{model.radius:.6g}" '
         f'mass="{model.mass:.6g}" material="{mat}" group="{GROUP_OBJECT}" flatskin="{str(model.flatskin).lower()}"{dof}{cells}>'
         f'<contact contype="{OBJ_CONTYPE}" conaffinity="{OBJ_CONAFFINITY}" condim="{model.condim}" '
-        f'friction="{fric:.6g} 0.005 0.0001" solref="{CONTACT_SOLREF}" solimp="{FLEX_SOLIMP}" selfcollide="{model.selfcollide}"/>'
+        f'friction="{fric:.6g} 0.005 0.0001" solref="{CONTACT_SOLREF}" solimp="{FLEX_SOLIMP}" margin="{model.margin:.6g}" selfcollide="{model.selfcollide}"/>'
         f'<elasticity {elastic}/>'
         f'</flexcomp>')
     return model.body_names(prefix)

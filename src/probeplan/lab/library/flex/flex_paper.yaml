@@ -14,6 +14,6 @@ material:
   young_modulus: 4.0e9   # Pa, paper
   poisson: 0.3
   damping: 0.01
-  yield_strain: 0.003    # bent past this outer-fibre strain, it creases
+  yield_strain: 0.002    # bent past this outer-fibre strain (paper: 0.2-0.3 %), it creases
   mass: 0.0030
   friction: 0.5
