@@ -116,3 +116,15 @@ def test_probe_target_reaches_the_object(lab):
     record = lab.probe(o.probe_target(), ProbeAction.for_dimension(o.dimension))
     assert record.action is ProbeAction.PUSH and record.target.label == "white_3D_cuboid"
     assert set(record.images) == {"before", "during", "after"}
+
+
+def test_evaluate_in_lab_scores_scenes_by_layout(lab):
+    from probeplan.reasoner.perception import evaluate_in_lab
+
+    truth = {"paper_02": "white_3D_cuboid", "paper_09": "beige_1D_line", "paper_06": "blue_2D_rectangle"}
+    s = evaluate_in_lab(lab, [(LabScene(sorted(truth)), seed) for seed in (0, 1)], truth)
+    assert (s["scenes"], s["objects"], s["detection_rate"], s["naming_rate"]) == (2, 6, 1.0, 1.0)
+    assert set(s["by_key"]) == set(truth) and all(v["n"] == 2 for v in s["by_key"].values())
+    # a wrong truth is scored as wrong
+    s = evaluate_in_lab(lab, [(LabScene(sorted(truth)), 0)], {**truth, "paper_09": "beige_3D_cylinder"})
+    assert s["by_key"]["paper_09"]["naming_rate"] == 0.0 and s["by_key"]["paper_02"]["naming_rate"] == 1.0

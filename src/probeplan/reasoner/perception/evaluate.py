@@ -153,3 +153,25 @@ def summarise(scores: Iterable[SceneScore]) -> dict:
                        "names": sorted({o.predicted or "(missed)" for o in v})}
                    for k, v in sorted(per_key.items())},
     }
+
+
+def evaluate_in_lab(lab, scenes: Iterable[tuple], truth: dict[str, str], *, max_distance: float = 0.05) -> dict:
+    """Lay out each (scene, seed) in ``lab``, perceive it, and score it against ``truth``.
+
+    ``lab`` must report where it laid each object (``lab.layout()`` → items with ``spec`` and
+    ``position``, as the simulator does); ``truth`` maps a spec name (a path's file stem) to the
+    object's true name. Returns :func:`summarise` of all scenes, keyed by spec.
+    """
+    from pathlib import Path
+
+    from .perceive import perceive
+
+    scores = []
+    for scene, seed in scenes:
+        lab.setup(scene, seed=seed)
+        found = perceive(lab.capture(), lab.capture_background()).objects
+        layout = list(lab.layout())
+        keys = [Path(o.spec).stem for o in layout]
+        scores.append(score_scene(found, [truth[k] for k in keys], truth_positions=[o.position for o in layout],
+                                  keys=keys, max_distance=max_distance))
+    return summarise(scores)
