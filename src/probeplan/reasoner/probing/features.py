@@ -13,10 +13,11 @@ the action of its dimension is designed to change, compared across the captures:
   along the axis before the action. A straight rod keeps its small spread (its
   width) whatever its pose, and even with its ends hidden by the grippers; bent
   into an arc it spreads. Changes are differences of that spread.
-- 2D (fold): the sheet's footprint area in the top view, in m² from the
-  calibrated camera. Folding one half onto the other halves it; lying flat
-  again the sheet has its full area wherever it slid to. Changes are fractions
-  of the area before.
+- 2D (fold): the area of the convex hull of the sheet's top-view footprint, in
+  m² from the calibrated camera: the region the sheet spans. Folding one half
+  onto the other halves it; lying flat again the sheet spans all of it wherever
+  it slid to, and an arm lying across a sheet hides part of it without
+  shrinking the region it spans. Changes are fractions of the area before.
 - 3D (push): the object's height. While the pad presses, it hides the pressed
   top from both cameras, so the change *during* is what the robot felt: how
   far the surface gave way after contact, as a fraction of the contact height.
@@ -84,6 +85,7 @@ class Silhouette:
     principal_extent_px: float             # length along the principal axis
     major_var_px2: float                   # second moments along and across the principal axis
     minor_var_px2: float
+    hull_area_px: float                    # area of the convex hull: the region the object spans
 
     @property
     def height_px(self) -> int:
@@ -201,7 +203,7 @@ def table_region(background: np.ndarray, table: np.ndarray, p: SilhouetteParams 
 def silhouette(mask: np.ndarray) -> Silhouette:
     vs, us = np.nonzero(mask)
     if len(us) < 3:
-        return Silhouette(mask, int(len(us)), 0, -1, (math.nan, math.nan), 0.0, 0.0, 0.0)
+        return Silhouette(mask, int(len(us)), 0, -1, (math.nan, math.nan), 0.0, 0.0, 0.0, float(len(us)))
     pts = np.stack([us, vs], 1).astype(np.float64)
     c = pts.mean(0)
     cov = np.cov((pts - c).T)
@@ -209,8 +211,11 @@ def silhouette(mask: np.ndarray) -> Silhouette:
     axis = evecs[:, 1]
     proj = (pts - c) @ axis
     extent = float(proj.max() - proj.min() + 1.0)
+    hull = cv2.convexHull(np.stack([us, vs], 1).astype(np.int32))
+    # pixel centres bound the hull; add the half-pixel rim so a solid blob's hull is not smaller than the blob
+    hull_area = float(cv2.contourArea(hull) + 0.5 * cv2.arcLength(hull, True) + 1.0)
     return Silhouette(mask, int(len(us)), int(vs.min()), int(vs.max()), (float(c[0]), float(c[1])), extent,
-                      float(max(evals[1], 0.0)), float(max(evals[0], 0.0)))
+                      float(max(evals[1], 0.0)), float(max(evals[0], 0.0)), max(hull_area, float(len(us))))
 
 
 # --------------------------------------------------------------------------- metric scale from the cameras
@@ -334,11 +339,13 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
         if t.area_px:
             xy, m_per_px = _top_scale(record, *t.centroid, record.table_height)
             feats[f"{phase}_area_m2"] = t.area_px * m_per_px ** 2
+            feats[f"{phase}_hull_area_m2"] = t.hull_area_px * m_per_px ** 2
             feats[f"{phase}_length_m"] = t.principal_extent_px * m_per_px
             feats[f"{phase}_spread"] = math.sqrt(t.minor_var_px2) / along_before
             feats[f"{phase}_height_m"] = s.height_px / _side_px_per_m(record, xy[:2]) if s.area_px else 0.0
         else:
             feats[f"{phase}_area_m2"] = feats[f"{phase}_length_m"] = feats[f"{phase}_height_m"] = 0.0
+            feats[f"{phase}_hull_area_m2"] = 0.0
             feats[f"{phase}_spread"] = 0.0
         feats[f"{phase}_side_area_px"] = float(s.area_px)
         feats[f"{phase}_top_area_px"] = float(t.area_px)
@@ -354,7 +361,7 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
 #: What ``change_during`` and ``change_after`` are measured on, per dimension (for the evidence).
 PRINCIPAL_MEASURE = {
     Dimension.D1: "top-view spread across the rod's axis, per spread along it before (increase since before)",
-    Dimension.D2: "top-view footprint area (fraction lost since before)",
+    Dimension.D2: "area of the top-view footprint's convex hull (fraction lost since before)",
     Dimension.D3: "height: sensed indentation fraction during, side-view height lost after",
 }
 
@@ -367,9 +374,11 @@ def _changes(f: dict[str, float], dimension: Dimension) -> dict:
         out["change_during"] = f["during_spread"] - f["before_spread"]
         out["change_after"] = f["after_spread"] - f["before_spread"]
     elif dimension is Dimension.D2:
-        # folding lays one half on the other: the footprint halves; flat again, it has its full area
-        out["change_during"] = 1.0 - _ratio(f["during_area_m2"], f["before_area_m2"])
-        out["change_after"] = 1.0 - _ratio(f["after_area_m2"], f["before_area_m2"])
+        # folding lays one half on the other: the region the sheet spans halves; flat again, it spans all of
+        # it. The hull, not the visible pixels: an arm lying across a sheet that did not fold hides part of it
+        # without shrinking the region it spans
+        out["change_during"] = 1.0 - _ratio(f["during_hull_area_m2"], f["before_hull_area_m2"])
+        out["change_after"] = 1.0 - _ratio(f["after_hull_area_m2"], f["before_hull_area_m2"])
     else:
         # the pad hides the pressed top from both cameras while it pushes, but the robot feels it:
         # how far the surface gave way after contact, as a fraction of the height where contact began
