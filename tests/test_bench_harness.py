@@ -202,6 +202,11 @@ def test_unknown_method_and_executor_are_clear_errors(tmp_path):
         _sweep(tmp_path, executor="slurm")
     with pytest.raises(ProbeplanError, match="--address is for --executor ray"):
         _sweep(tmp_path, address="10.0.0.1:6379")
+    with pytest.raises(ProbeplanError, match="no Ray cluster answers there"):
+        _sweep(tmp_path / "ray", executor="ray", address="127.0.0.1:1")
+    with pytest.raises(ProbeplanError, match="expected HOST:PORT"):
+        _sweep(tmp_path / "ray", executor="ray", address="headnode")
+    assert not (tmp_path / "ray").exists()
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:

@@ -95,6 +95,22 @@ class LocalExecutor(Executor):
             pool.shutdown(wait=finished, cancel_futures=True)
 
 
+def _check_reachable(address: str, timeout_s: float = 3.0) -> None:
+    """Fail fast on a cluster address nothing listens at (Ray itself keeps retrying for minutes)."""
+    import socket
+
+    if address == "auto":
+        return
+    hostport = address.split("://", 1)[-1].rstrip("/")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not port.isdigit():
+        raise ProbeplanError(f"--address {address!r}: expected HOST:PORT, ray://HOST:PORT or auto")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s).close()
+    except OSError as e:
+        raise ProbeplanError(f"--address {address}: no Ray cluster answers there ({e.strerror or e})") from None
+
+
 @executors.register("ray")
 class RayExecutor(Executor):
     """Trials as Ray tasks. Every node needs probeplan installed (``pip install 'probeplan[ray]'``)."""
@@ -110,6 +126,8 @@ class RayExecutor(Executor):
             raise ProbeplanError("--executor ray needs Ray: pip install 'probeplan[ray]'") from None
         self._ray = ray
         self._started = False
+        if self.address:
+            _check_reachable(self.address)
         if not ray.is_initialized():
             kwargs: dict = {"include_dashboard": False, "logging_level": logging.WARNING, "log_to_driver": False}
             if self.address:

@@ -159,7 +159,8 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
             raise ProbeplanError(f"bench {name}: {reason}")
         runs.append(BenchmarkRun(bench, [] if reason else trials, skipped_reason=reason or ""))
 
-    with TrialStore(out_dir) as store, executors.create(executor, workers=workers, address=address) as ex:
+    # The executor first: a bad executor setting then leaves no output directory behind.
+    with executors.create(executor, workers=workers, address=address) as ex, TrialStore(out_dir) as store:
         env = environment(ex.describe(), opts.llm)
         jobs = []
         for run in runs:
