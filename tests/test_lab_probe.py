@@ -218,6 +218,29 @@ def test_grasp_on_empty_air_does_not_move_the_object():
     assert shape_change(rec, "after", "top") < 0.05
 
 
+def test_release_starts_where_recover_ended():
+    limit = world_config()["end_effector"]["moving"]["max_force"]
+    for name in ("paper_03", "paper_04", "paper_10", "paper_07"):
+        rec = probed(name, 0)
+        s = rec.sensing
+        ph = np.array(s.phase)
+        cmd = np.column_stack([s.extra["cmd_x"], s.extra["cmd_y"], s.extra["cmd_z"]])
+        last = np.nonzero(ph == "recover")[0][-1]
+        release = ph == "release"
+        # the first release command is (to within one 10 ms sample of a smooth motion) the last recover command
+        first = np.nonzero(release)[0][0]
+        assert np.linalg.norm(cmd[first] - cmd[last]) < 0.002, name
+        # letting go first lifts the arm off (then it heads for its parking pose): while it lifts, it is
+        # never below where recover left it, commanded or actual
+        idx = np.nonzero(release)[0]
+        lift = idx[: int(0.4 * len(idx))]
+        assert cmd[lift, 2].min() >= cmd[last, 2] - 1e-6, name
+        assert s.ee_position[lift, 2].min() >= s.ee_position[last, 2] - 0.001, name
+        if rec.action is ProbeAction.PUSH:
+            # the pad does not come back down onto the object: no force spike while letting go
+            assert s.force[release].max() < 0.5 * limit, (name, s.force[release].max())
+
+
 # --------------------------------------------------------------------------- stability
 
 

@@ -185,7 +185,6 @@ class Station:
             start = at["ee_a"]
             low = Pose(start.pos - np.array([0, 0, p["clearance"] + depth]))
             deform = lambda s: {**homes, "ee_a": _lerp(start, low, s)}  # noqa: E731
-            end_pose = low
             recover = lambda s: {**homes, "ee_a": _lerp(low, start, s)}  # noqa: E731
             travel = float(depth)  # what counts is how far below the top the pad is told to go
             acting = "ee_a"
@@ -204,7 +203,6 @@ class Station:
 
             deform = lambda s: {"ee_a": at["ee_a"], "ee_b": arc(_smooth(s) * phi_max)}  # noqa: E731
             back_to = phi_max * (1 - b["recover_fraction"])
-            end_pose = arc(back_to)
             recover = lambda s: {"ee_a": at["ee_a"], "ee_b": arc(phi_max + (back_to - phi_max) * _smooth(s))}  # noqa: E731
             travel = float(np.linalg.norm(arc(phi_max).pos - b_pos))
             acting = "ee_b"
@@ -222,12 +220,14 @@ class Station:
                             pitch=th)
 
             deform = lambda s: {"ee_a": at["ee_a"], "ee_b": over(_smooth(s) * th_max)}  # noqa: E731
-            end_pose = over(th_back)
             recover = lambda s: {"ee_a": at["ee_a"], "ee_b": over(th_max + (th_back - th_max) * _smooth(s))}  # noqa: E731
             travel = float(np.linalg.norm(over(th_max).pos - b_pos))
             acting = "ee_b"
 
-        held = {ee: (end_pose if ee == acting else at[ee]) for ee in at}
+        # Letting go starts exactly where recover left every end effector: any other pose would make the
+        # arm jump there first (for push, back down onto the object it has just left).
+        recovered = recover(1.0)
+        held = {ee: recovered[ee] for ee in at}
         lifted = {ee: Pose(p.pos + np.array([0, 0, 0.05]), p.yaw, p.pitch) for ee, p in held.items()}
 
         def release(s: float) -> dict[str, Pose]:
