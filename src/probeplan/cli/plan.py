@@ -46,6 +46,11 @@ def _show_plan(d: dict) -> None:
     for i, step in enumerate(d["plan"], 1):
         print(f"  {i:3d}. {step}")
     print(f"valid: {d['valid']}   optimal: {d['optimal']} (shortest possible: {d['optimal_length']} steps)")
+    for r in d.get("rounds", [])[:-1]:       # with a model: what each rejected round got wrong
+        why = r["semantic_errors"] or ([r["syntax_error"]] if r["syntax_error"] else r["unreached"])
+        print(f"round {r['round']} rejected (case {r['case']}): {'; '.join(map(str, why))}")
+    if "replans" in d:
+        print(f"replans: {d['replans']}   model calls: {d['llm']['calls']}")
     if d["pddl_validation"] and not d["pddl_validation"]["valid"]:
         print(f"PDDL validation: {d['pddl_validation']['reason']}")
     for name, path in d["files"].items():
@@ -63,17 +68,74 @@ def plan_cmd(
         "--out", metavar="DIR", show_default=False,
         help="Write plan.py (the paper-style script), goal.md, plan.txt, domain.pddl and problem.pddl here.")] = None,
     timeout: TimeoutOption = 10.0,
+    domain: Annotated[str, typer.Option(
+        "--domain", metavar="offline|llm",
+        help="Who writes the Python domain, initial state and goal: the offline generator or the language model.")
+    ] = "offline",
+    llm: Annotated[str, typer.Option(
+        "--llm", metavar="SPEC",
+        help="Language model for --planner llm / --domain llm: openai:MODEL, record:FILE, replay:FILE or offline.")
+    ] = "offline",
+    max_replans: Annotated[int, typer.Option("--max-replans", metavar="N", help="Replanning rounds at most.")] = 5,
     as_json: JsonOption = False,
 ) -> None:
-    """Plan a paper instance or a scene offline, and validate the plan (PDDL and script)."""
+    """Plan a paper instance or a scene, and validate the plan (PDDL and script; with a model, replanning)."""
     from ..planning import DEFAULT_PLANNER, plan_task
 
     task = _task(instance, scene)
-    report = plan_task(task, planner or DEFAULT_PLANNER, out, timeout)
-    data = report.to_dict()
+    if domain not in ("offline", "llm"):
+        raise ProbeplanError(f"unknown --domain {domain!r} (offline or llm)")
+    if planner == "llm" or domain == "llm":
+        data = _plan_with_model(task, planner or "fast-downward", domain, llm, max_replans, timeout, out)
+    else:
+        data = plan_task(task, planner or DEFAULT_PLANNER, out, timeout).to_dict()
     emit(data, as_json, _show_plan)
     if not data["valid"]:
         raise typer.Exit(1)
+
+
+def _plan_with_model(task: Task, planner: str, domain: str, llm: str, max_replans: int, timeout: float,
+                     out: Path | None) -> dict:
+    """The paper's planning loop with a language model writing the plan and/or the domain."""
+    import time
+
+    from ..llm.spec import chat_model_or_none
+    from ..model import optimal_plan_length
+    from ..run.pipeline import save_plan
+    from ..run.planning import plan_with_replanning
+
+    chat = chat_model_or_none(llm)
+    if chat is None:
+        raise ProbeplanError("--planner llm and --domain llm need a language model: "
+                             "give --llm openai:MODEL, record:FILE or replay:FILE")
+    started = time.perf_counter()
+    try:
+        outcome = plan_with_replanning(task, planner=planner, domain=domain, chat=chat,
+                                       max_replans=max_replans, timeout=timeout)
+        usage = chat.usage_report()
+    finally:
+        chat.close()
+    final = outcome.final
+    files = save_plan(outcome, out) if out is not None else {}
+    shortest = optimal_plan_length(task.objects)
+    return {
+        "objects": [o.to_dict() for o in task.objects],
+        "plan": final.result.steps,
+        "valid": bool(outcome.loop.success),
+        "optimal": bool(outcome.loop.success) and len(final.result.plan) == shortest,
+        "planner": outcome.planner,
+        "warnings": list(outcome.compiled.warnings) + ([final.result.message] if final.result.message else []),
+        "time_s": round(time.perf_counter() - started, 4),
+        "python_script": files.get("script", final.result.script),
+        "plan_length": len(final.result.plan),
+        "optimal_length": shortest,
+        "pddl_validation": None,
+        "script_validation": final.verdict.to_dict(),
+        "replans": outcome.loop.replans,
+        "rounds": [r.to_dict() for r in outcome.loop.rounds],
+        "llm": usage,
+        "files": files,
+    }
 
 
 def _show_verdict(d: dict) -> None:

@@ -93,7 +93,7 @@ def run(options: RunOptions, progress: Progress | None = None,
             outcome = plan_with_replanning(task, planner=options.planner, domain=options.domain, chat=chat,
                                            max_replans=options.max_replans, timeout=options.timeout)
         timings.update(outcome.timings)
-        plan_files = _save_plan(outcome, out / "plan")
+        plan_files = save_plan(outcome, out / "plan")
         usage = chat.usage_report() if chat is not None else _offline_usage()
     finally:
         if chat is not None:
@@ -136,7 +136,8 @@ def _save_views(reasoning: Reasoning, out: Path) -> dict[str, str]:
     return files
 
 
-def _save_plan(outcome: PlanningOutcome, d: Path) -> dict[str, str]:
+def save_plan(outcome: PlanningOutcome, d: Path) -> dict[str, str]:
+    """Write the final script, the plan, the goal, the domain, every round's script and the PDDL under ``d``."""
     d.mkdir(parents=True, exist_ok=True)
     final = outcome.final
     files = {"script": d / "plan.py", "plan": d / "plan.txt", "goal": d / "goal.md", "domain_python": d / "domain.py"}
