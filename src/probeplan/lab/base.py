@@ -75,13 +75,33 @@ class Views:
 
 @dataclass(frozen=True)
 class ProbeTarget:
-    """Where and what to probe, as perception found it (never the object's identity)."""
+    """Where and what to probe, as perception found it (never the object's identity).
+
+    ``extent`` is the footprint along the world axes; for an object lying at an
+    angle it is larger than the object across and smaller than it along, so the
+    robot acts on the oriented footprint: ``length`` along the object's own long
+    axis, ``width`` across it, the long axis at world angle ``yaw``. When those
+    are not given (``None``), the world-axis extent stands in for them.
+    """
 
     position: tuple[float, float]            # world x, y of the object's centre on the table, metres
     extent: tuple[float, float]              # footprint size along world x and y, metres
     height: float                            # measured height above the table, metres
     dimension: Dimension
     label: str = ""                          # the object's name, for logs and file names only
+    length: float | None = None              # footprint size along the object's long axis, metres
+    width: float | None = None               # ... and across it
+    yaw: float | None = None                 # world angle of the long axis, radians
+
+    @property
+    def long_side(self) -> float:
+        """The footprint's size along the object's long axis: the oriented length, else the larger extent."""
+        return float(self.length) if self.length is not None else float(max(self.extent))
+
+    @property
+    def short_side(self) -> float:
+        """The footprint's size across the object's long axis: the oriented width, else the smaller extent."""
+        return float(self.width) if self.width is not None else float(min(self.extent))
 
 
 @dataclass

@@ -129,7 +129,9 @@ class Station:
     def _plan_geometry(self) -> None:
         """Grasp points and parking poses from the *perceived* size; which body is under the fingers from the world."""
         ee_cfg, act = self.cfg["end_effector"], self.cfg["actions"]
-        length = max(self.target.extent) if self.action is not ProbeAction.PUSH else 0.0
+        # The robot squares the object's long side with the station's x axis, so it acts along the oriented
+        # length: the world-axis extent of an object lying at an angle is not its length.
+        length = self.target.long_side if self.action is not ProbeAction.PUSH else 0.0
         height = max(self.target.height, 0.001)
         inset = act["grasp_inset"] * length
         top = self.table_h + height
@@ -142,7 +144,7 @@ class Station:
         if self.action is ProbeAction.PUSH:
             self.grasp_points["ee_a"] = np.array([0.0, 0.0, top + act["push"]["clearance"]])
             self.homes = {"ee_a": np.array([0.0, 0.0, top]) + np.array(ee_cfg["push_park"], float),
-                          "ee_b": np.array([max(self.target.extent) / 2 + spread + 0.04, 0.0, top]) + off}
+                          "ee_b": np.array([self.target.long_side / 2 + spread + 0.04, 0.0, top]) + off}
         else:
             self.grasp_points["ee_a"] = np.array([-length / 2 + inset, 0.0, top])
             self.grasp_points["ee_b"] = np.array([length / 2 - inset, 0.0, top])

@@ -58,8 +58,10 @@ class DetectedObject:
 
     def probe_target(self) -> ProbeTarget:
         """Where the robot should act on it, for :meth:`probeplan.lab.base.Lab.probe`."""
+        fp = self.measurements.footprint
         return ProbeTarget(position=self.position, extent=self.extent, height=self.height,
-                           dimension=self.dimension, label=self.name)
+                           dimension=self.dimension, label=self.name,
+                           length=float(fp.length), width=float(fp.width), yaw=float(self.orientation))
 
     @property
     def top_centre(self) -> tuple[float, float]:
