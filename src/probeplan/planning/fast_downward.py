@@ -8,6 +8,7 @@ with ``reduce_symmetry=False``, which hands the whole problem to Fast Downward.
 
 from __future__ import annotations
 
+import os
 import time
 
 from ..domain import build_problem, compile_domain, up_environment
@@ -35,6 +36,7 @@ class FastDownwardPlanner(Planner):
         from unified_planning.shortcuts import OneshotPlanner
 
         with OneshotPlanner(name=self.engine) as engine:
+            _translate_beside_the_plan(engine)
             result = engine.solve(problem)
         if result.status in (S.SOLVED_OPTIMALLY, S.SOLVED_SATISFICING) and result.plan is not None:
             steps = [Step(Primitive(a.action.name), a.actual_parameters[0].object().name)
@@ -75,3 +77,22 @@ def _optimal(**options) -> FastDownwardPlanner:
 @planners.register("fast-downward")
 def _satisficing(**options) -> FastDownwardPlanner:
     return FastDownwardPlanner("fast-downward", **options)
+
+
+def _translate_beside_the_plan(engine) -> None:
+    """Make Fast Downward write its translated task next to the plan file, in the engine's own temporary directory.
+
+    Its driver writes ``output.sas`` into the working directory by default, so two
+    planners started in one directory (parallel benchmark workers, two commands)
+    would read each other's task.
+    """
+    get_cmd = getattr(engine, "_get_cmd", None)
+    if get_cmd is None:         # another engine version: nothing to adjust
+        return
+
+    def cmd(domain_filename: str, problem_filename: str, plan_filename: str) -> list[str]:
+        args = list(get_cmd(domain_filename, problem_filename, plan_filename))
+        sas = os.path.join(os.path.dirname(plan_filename), "output.sas")
+        return args[:2] + ["--sas-file", sas] + args[2:]     # a driver option: right after the driver script
+
+    engine._get_cmd = cmd
