@@ -242,3 +242,28 @@ def test_language_model_probers_need_a_model():
             probers.create(variant)
     with pytest.raises(ProbeplanError, match="unknown prober 'nope'"):
         probers.create("nope")
+
+
+class RecordingDetector:
+    """The classical detector, remembering that it was asked."""
+
+    name = "recording"
+
+    def __init__(self) -> None:
+        from probeplan.reasoner.perception.detectors import detectors
+
+        self.inner = detectors.create("classical")
+        self.calls = 0
+
+    def detect(self, views, background, params, palette=None):
+        self.calls += 1
+        return self.inner.detect(views, background, params, palette)
+
+
+def test_the_reasoner_perceives_with_the_detector_it_is_given(duplicate_scene, tmp_path):
+    detector = RecordingDetector()
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        reasoning = PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), tmp_path,
+                                     detector=detector).run(duplicate_scene)
+    assert detector.calls == 1
+    assert sorted(o.name for o in reasoning.objects) == ["black_1D_line", "white_3D_cuboid", "white_3D_cuboid_2"]

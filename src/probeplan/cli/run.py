@@ -13,6 +13,7 @@ import typer
 from . import app
 from .bench import bench_app
 from .kb import KbOption
+from .vision import DetectorOpt, DetectorWeightsOpt, VitWeightsOpt
 
 InstanceOption = Annotated[Optional[int], typer.Option(
     "--instance", metavar="N", show_default=False, help="Paper instance 1–38 to lay out on the table.")]
@@ -67,6 +68,9 @@ def run_cmd(
         "--planner", metavar="fast-downward|llm", help="Who writes the plan (any registered planner name).")]
         = "fast-downward",
     llm: LlmOption = "offline",
+    detector: DetectorOpt = "classical",
+    detector_weights: DetectorWeightsOpt = None,
+    vit_weights: VitWeightsOpt = None,
     max_replans: Annotated[int, typer.Option("--max-replans", metavar="N", help="Replanning rounds at most.")] = 5,
     timeout: Annotated[float, typer.Option(
         "--timeout", metavar="S", help="Wall-clock limit for running one plan script in the sandbox.")] = 10.0,
@@ -79,7 +83,8 @@ def run_cmd(
     from .common import emit
 
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
-                         domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout)
+                         domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
+                         detector=detector, detector_weights=detector_weights, vit_weights=vit_weights)
     data = run(options, Progress() if quiet else RichProgress())
     emit(data, as_json, _show)
     if not data["success"]:

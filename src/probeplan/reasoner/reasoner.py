@@ -139,8 +139,9 @@ class PropertyReasoner:
     """
 
     def __init__(self, kb: KnowledgeBase, namer: Namer, prober: Prober | Callable[[], Prober],
-                 out_dir: Path | None = None, progress: Progress | None = None) -> None:
+                 out_dir: Path | None = None, progress: Progress | None = None, detector=None) -> None:
         self.kb = kb
+        self.detector = detector          # None: perception's default (classical segmentation)
         self.namer = namer
         self._prober = prober
         self.out_dir = Path(out_dir) if out_dir is not None else None
@@ -161,7 +162,7 @@ class PropertyReasoner:
 
         self.progress("detecting objects", 0, 1)
         t = time.perf_counter()
-        perception = perceive(views, background)
+        perception = perceive(views, background, detector=self.detector)
         timings["detect"] = time.perf_counter() - t
         if not perception.objects:
             raise ProbeplanError("no object found on the table: nothing to reason about")

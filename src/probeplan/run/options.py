@@ -34,6 +34,9 @@ class RunOptions:
     max_replans: int = 5
     timeout: float = 10.0
     lab: str = "mujoco"
+    detector: str = "classical"          # perception's detector: classical segmentation, or grounding-dino
+    detector_weights: Path | None = None # local Grounding DINO weights ($PROBEPLAN_GDINO when None)
+    vit_weights: Path | None = None      # local ViT weights for --probing image+name ($PROBEPLAN_VIT when None)
     extra: dict = field(default_factory=dict)
 
     def model_stages(self) -> list[str]:

@@ -17,6 +17,7 @@ from ..knowledge import KnowledgeBase, resolve_kb_path
 from ..lab.base import Lab, LabScene
 from ..model import ProbeplanError, optimal_plan_length
 from ..reasoner.namers import namers
+from ..reasoner.perception.detectors import resolve_detector
 from ..reasoner.probing import probers
 from ..reasoner.reasoner import PropertyReasoner, Reasoning, save_png
 from .options import RunOptions
@@ -65,8 +66,9 @@ def run(options: RunOptions, progress: Progress | None = None,
     chat = chat_model_or_none(options.llm) if options.model_stages() else None
     try:
         namer = namers.create(options.naming, **({"model": chat} if options.naming == "llm" else {}))
-        make_prober = (lambda: probers.create(options.probing, model=chat)) if options.probing in LLM_PROBERS \
-            else (lambda: probers.create(options.probing))
+        make_prober = (lambda: probers.create(options.probing, model=chat, vit_weights=options.vit_weights)) \
+            if options.probing in LLM_PROBERS else (lambda: probers.create(options.probing))
+        detector = resolve_detector(options.detector, weights=options.detector_weights)
         if options.probing not in probers.names():
             raise ProbeplanError(f"--probing {options.probing}: no such prober is installed "
                                  f"(available: {', '.join(probers.names())})")
@@ -78,7 +80,7 @@ def run(options: RunOptions, progress: Progress | None = None,
                     lab.setup(scene, seed=options.seed)
                     timings["setup"] = time.perf_counter() - t
                 with progress.stage("finding, naming and learning the objects", bar=True):
-                    reasoner = PropertyReasoner(kb, namer, make_prober, out, progress.objects)
+                    reasoner = PropertyReasoner(kb, namer, make_prober, out, progress.objects, detector=detector)
                     reasoning = reasoner.run(lab)
             finally:
                 lab.close()

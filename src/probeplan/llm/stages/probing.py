@@ -94,14 +94,15 @@ def probe_property(
     action: ProbeAction | None = None,
     *,
     label: str | None = None,
+    label_weights: str | None = None,
     corrections: int = DEFAULT_CORRECTIONS,
 ) -> ProbeResult:
     """Decide the property of object ``name`` from ``images`` (phase → image or images).
 
     ``action`` defaults to the probing action of the name's dimension. ``label``
     (``image+name`` only) is what a classifier says the object is; without one,
-    :func:`~probeplan.llm.labeler.object_label` asks a local ViT, or the object's
-    name stands in.
+    :func:`~probeplan.llm.labeler.object_label` asks a local ViT (``label_weights``,
+    else ``$PROBEPLAN_VIT``), or the object's name stands in.
     """
     if variant not in VARIANTS:
         raise ProbeplanError(f"unknown probing variant {variant!r} (known: {', '.join(VARIANTS)})")
@@ -118,7 +119,7 @@ def probe_property(
         fields = dict(common, choices=quoted_list(allowed))
         before = _labelled(images, ["before"], variant, {"before": "The object"})
         if variant == "image+name":
-            label = label or object_label(before[1], name)[0]
+            label = label or object_label(before[1], name, weights=label_weights)[0]
             fields["label"] = label
         prop = chat.ask([render(template, **fields), *before], lambda t: parse_property(t, allowed))
         return ProbeResult(prop, variant, _reasoning(chat.answers[-1]), tuple(chat.answers), label or "")

@@ -25,7 +25,7 @@ class LanguageModelProber(Prober):
     The paper showed its model one side camera; ``views`` may add the top view.
     """
 
-    def __init__(self, variant: str, model, views: Sequence[str] = ("side",)) -> None:
+    def __init__(self, variant: str, model, views: Sequence[str] = ("side",), vit_weights=None) -> None:
         if variant not in LLM_VARIANTS:
             raise ProbeplanError(f"unknown probing variant {variant!r} (known: {', '.join(LLM_VARIANTS)})")
         if model is None:
@@ -35,11 +35,13 @@ class LanguageModelProber(Prober):
         self.needs_action = variant in ("robot", "robot+tree")
         self.model = model
         self.views = tuple(views)
+        self.vit_weights = vit_weights    # image+name: a local ViT labels the object (None: $PROBEPLAN_VIT or its name)
 
     def decide(self, record: ProbeRecord, name: str) -> ProbeDecision:
         from ...llm.stages import images_of, probe_property
 
-        result = probe_property(self.model, self.name, images_of(record, self.views), name, record.action)
+        result = probe_property(self.model, self.name, images_of(record, self.views), name, record.action,
+                                label_weights=self.vit_weights)
         evidence = {
             "method": self.name,
             "backend": getattr(self.model, "spec", ""),
@@ -53,8 +55,8 @@ class LanguageModelProber(Prober):
 
 
 def _factory(variant: str):
-    def create(model=None, views: Sequence[str] = ("side",)) -> LanguageModelProber:
-        return LanguageModelProber(variant, model, views)
+    def create(model=None, views: Sequence[str] = ("side",), vit_weights=None) -> LanguageModelProber:
+        return LanguageModelProber(variant, model, views, vit_weights)
 
     create.__doc__ = f"The {variant!r} language-model prober."
     return create
