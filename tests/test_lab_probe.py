@@ -108,7 +108,9 @@ def probed(name: str, seed: int):
 def test_object_shows_its_class_signature_on_every_seed(name):
     truth = dataset.ground_truth()[name]
     dim = resolve_spec(name).dimension
-    limit = world_config()["end_effector"]["moving"]["max_force"]
+    cfg = world_config()
+    # a push stops at its own force limit; a bend pushes the arm to the servo's limit
+    limit = (cfg["actions"]["push"]["force_limit"] if dim is Dimension.D3 else cfg["end_effector"]["moving"]["max_force"])
     for seed in SEEDS:
         rec = probed(name, seed)
         assert rec.action is ProbeAction.for_dimension(dim)
@@ -117,7 +119,7 @@ def test_object_shows_its_class_signature_on_every_seed(name):
         after = change_in_action_view(rec, dim, "after")
         where = f"{name} seed {seed}: sensing {s}, change during {during:.2f}, after {after:.2f}"
         if truth is Property.RIGID:
-            # the arm is stopped: it pushes at its limit and gets almost nowhere; nothing changes shape
+            # the arm is stopped: it pushes up to its limit and gets almost nowhere; nothing changes shape
             assert s["travel_ratio"] < 0.3 and s["peak_force_n"] >= 0.95 * limit, where
             assert after < 0.12, where
             if dim is Dimension.D1:
@@ -239,6 +241,39 @@ def test_release_starts_where_recover_ended():
         if rec.action is ProbeAction.PUSH:
             # the pad does not come back down onto the object: no force spike while letting go
             assert s.force[release].max() < 0.5 * limit, (name, s.force[release].max())
+
+
+def _press(rec):
+    """The commanded pad height where the press ended, the deepest it was planned to go, and the peak force."""
+    s = rec.sensing
+    ph = np.array(s.phase)
+    deform = ph == "deform"
+    cmd_z = s.extra["cmd_z"]
+    top = rec.table_height + rec.target.height
+    cfg = world_config()["actions"]["push"]
+    planned = top - cfg["depth_fraction"] * rec.target.height
+    return float(cmd_z[ph == "hold"].mean()), planned, float(s.force[deform].max())
+
+
+def test_a_push_stops_at_its_force_limit_on_a_stiff_object_only():
+    from probeplan.reasoner.probing.calibration import probe_paper_object
+
+    limit = world_config()["actions"]["push"]["force_limit"]
+    # hard cylinders on the seeds where the unlimited press used to blow the contact up
+    for spec, name, seed in (("paper_14", "green_3D_cylinder", 2), ("paper_14", "green_3D_cylinder", 7),
+                             ("paper_04", "blue_3D_cylinder", 2)):
+        rec = probe_paper_object(spec, name, seed)           # raises if the simulation became unstable
+        held, planned, peak = _press(rec)
+        s = summarize(rec)
+        # the pad stopped on the top, far above the planned depth, with the force at the limit
+        assert held > planned + 0.02 and limit <= peak < limit + 1.0, (spec, seed, held, planned, peak)
+        assert s["travel_ratio"] < 0.3, (spec, seed, s)
+        assert shape_change(rec, "during", "side") < 0.05 and shape_change(rec, "after", "side") < 0.12
+    # soft and plastic objects press below the limit, so they are pushed all the way
+    for name in ("paper_03", "paper_13", "paper_01", "lookalike_B"):
+        rec = probed(name, 0)
+        held, planned, peak = _press(rec)
+        assert peak < limit - 2.0 and held == pytest.approx(planned, abs=1e-4), (name, held, planned, peak)
 
 
 # --------------------------------------------------------------------------- stability

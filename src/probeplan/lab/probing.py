@@ -75,6 +75,7 @@ class Plan:
     acting: str                                   # the end effector whose sensing is reported
     deform_travel: float                          # length of the commanded deforming motion, m
     grasp_points: dict[str, np.ndarray] = field(default_factory=dict)
+    force_limit: float | None = None              # N: the deforming motion stops where the acting arm feels this
 
 
 class Station:
@@ -87,6 +88,7 @@ class Station:
         from .simulator import compile_model
 
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
+        self._stopped: Pose | None = None       # where a force-limited motion stopped, once it has
         sim = cfg["simulation"]
         # The material model decides how the object is simulated; everything after this runs the same for both.
         self.flex = spec.material.model == "flex" and not spec.material.rigid
@@ -186,10 +188,13 @@ class Station:
             depth = p["depth_fraction"] * self.target.height
             start = at["ee_a"]
             low = Pose(start.pos - np.array([0, 0, p["clearance"] + depth]))
-            deform = lambda s: {**homes, "ee_a": _lerp(start, low, s)}  # noqa: E731
-            recover = lambda s: {**homes, "ee_a": _lerp(low, start, s)}  # noqa: E731
+            # Force-limited: once the pad feels the limit it goes no deeper (run() records where), holds
+            # there, and recovers from there.
+            deform = lambda s: {**homes, "ee_a": self._stopped or _lerp(start, low, s)}  # noqa: E731
+            recover = lambda s: {**homes, "ee_a": _lerp(self._stopped or low, start, s)}  # noqa: E731
             travel = float(depth)  # what counts is how far below the top the pad is told to go
             acting = "ee_a"
+            force_limit = float(p["force_limit"])
         elif self.action is ProbeAction.BEND:
             b = act["bend"]
             phi_max = math.radians(b["angle"])
@@ -208,6 +213,7 @@ class Station:
             recover = lambda s: {"ee_a": at["ee_a"], "ee_b": arc(phi_max + (back_to - phi_max) * _smooth(s))}  # noqa: E731
             travel = float(np.linalg.norm(arc(phi_max).pos - b_pos))
             acting = "ee_b"
+            force_limit = None
         else:
             fo = act["fold"]
             th_max, th_back = math.radians(fo["angle"]), math.radians(fo["recover_to"])
@@ -225,6 +231,7 @@ class Station:
             recover = lambda s: {"ee_a": at["ee_a"], "ee_b": over(th_max + (th_back - th_max) * _smooth(s))}  # noqa: E731
             travel = float(np.linalg.norm(over(th_max).pos - b_pos))
             acting = "ee_b"
+            force_limit = None
 
         # Letting go starts exactly where recover left every end effector: any other pose would make the
         # arm jump there first (for push, back down onto the object it has just left).
@@ -238,16 +245,15 @@ class Station:
                 out[ee] = _lerp(held[ee], lifted[ee], s / 0.4) if s < 0.4 else _lerp(lifted[ee], homes[ee], (s - 0.4) / 0.6)
             return out
 
-        deform_end = deform(1.0)
         return Plan([
             Segment("settle", act["settle"], still(homes)),
             Segment("approach", act["approach"], approach),
             Segment("deform", act["deform"], deform, on_start=self._grasp),
-            Segment("hold", act["hold"], still(deform_end)),
+            Segment("hold", act["hold"], lambda s: deform(1.0)),   # where deform ended (or stopped)
             Segment("recover", act["recover"], recover),
             Segment("release", act["release"], release, on_start=self._release),
             Segment("settle_after", act["final_settle"], still(homes)),
-        ], acting=acting, deform_travel=travel, grasp_points=self.grasp_points)
+        ], acting=acting, deform_travel=travel, grasp_points=self.grasp_points, force_limit=force_limit)
 
     # ------------------------------------------------------------------ grasping
 
@@ -358,6 +364,11 @@ class Station:
                 mujoco.mj_step(m, d)
                 t += dt
                 step += 1
+                if (plan.force_limit is not None and seg.phase == "deform" and self._stopped is None
+                        and np.linalg.norm(d.actuator_force[self._act[plan.acting][:3]]) > plan.force_limit):
+                    # the arm feels the limit: it stops where it is commanded now instead of pressing on
+                    p = poses[plan.acting]
+                    self._stopped = Pose(p.pos.copy(), p.yaw, p.pitch)
                 if step % 10 == 0:
                     self._check(t)
                 if step % every == 0:

@@ -83,7 +83,9 @@ actions:
   final_settle: 0.7
   bend:   {angle: 170.0, recover_fraction: 0.5}   # total turning of the rod, and how much of it recover undoes before letting go
   fold:   {angle: 172.0, recover_to: 70.0, clearance: 0.004}  # recover unfolds back past upright (90), then lets go
-  push:   {depth_fraction: 0.45, clearance: 0.01}
+  # A push is force-limited: the pad goes no deeper once the arm feels force_limit (N), below the moving
+  # arm's 25 N so that a stiff object stops it before the servo saturates; soft objects press at 19 N or less.
+  push:   {depth_fraction: 0.45, clearance: 0.01, force_limit: 22.0}
 
 simulation:
   timestep: 0.002
