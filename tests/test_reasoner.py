@@ -15,7 +15,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from probeplan.knowledge import Entry, KnowledgeBase, Provenance
 from probeplan.lab import labs
-from probeplan.lab.base import LabScene, ProbeRecord, ProbeTarget, SensingSeries
+from probeplan.lab.base import LabScene, ProbeFailed, ProbeRecord, ProbeTarget, SensingSeries
 from probeplan.lab.simulator import instance_scene
 from probeplan.llm import ReplayChat
 from probeplan.model import Dimension, ProbeAction, ProbeplanError, Property
@@ -164,6 +164,97 @@ def test_an_empty_table_is_a_clear_error(duplicate_scene, tmp_path):
 
     with KnowledgeBase(tmp_path / "kb.sqlite") as kb, pytest.raises(ProbeplanError, match="no object found"):
         PropertyReasoner(kb, Nothing(), ScriptedProber({})).run(EmptyTable(duplicate_scene))
+
+
+class FlakyLab(CountingLab):
+    """The lab, failing the first probes of one object: ``failures`` exceptions raised in turn."""
+
+    def __init__(self, lab, label: str, failures: list[Exception]) -> None:
+        super().__init__(lab)
+        self.label, self.failures = label, list(failures)
+
+    def probe(self, target, action):
+        self.probes.append((target.label, action))
+        if target.label == self.label and self.failures:
+            raise self.failures.pop(0)
+        return self.lab.probe(target, action)
+
+
+class RefusingProber(ScriptedProber):
+    """Refuses the first ``refusals`` records of one object, as the measured prober does when a grasp missed."""
+
+    def __init__(self, answers, name: str, refusals: int) -> None:
+        super().__init__(answers)
+        self.refuse, self.refusals = name, refusals
+
+    def decide(self, record, name):
+        if name == self.refuse and self.refusals > 0:
+            self.refusals -= 1
+            self.calls.append((name, record.action))
+            raise ProbeFailed("probe record: only 1 of the 2 grippers closed on the object; probe it again")
+        return super().decide(record, name)
+
+
+UNSTABLE = "simulation of black_1D_line became unstable during bend at t=2.00 s: a contact penetrated 7.0 mm"
+
+
+def test_a_failed_probe_is_tried_again_and_the_attempts_are_evidence(duplicate_scene, tmp_path):
+    lab = FlakyLab(duplicate_scene, "black_1D_line", [ProbeFailed(UNSTABLE)])
+    prober = RefusingProber(ANSWERS, "black_1D_line", 1)
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        result = PropertyReasoner(kb, namers.create("offline"), prober, tmp_path / "out").run(lab)
+        # attempt 1: the lab failed; attempt 2: the prober refused the record; attempt 3 decided
+        assert [label for label, _ in lab.probes].count("black_1D_line") == 3
+        assert [name for name, _ in prober.calls].count("black_1D_line") == 2
+        ev = kb.get("black_1D_line").evidence
+        assert ev["attempts"] == 3
+        assert [(f["attempt"], f["stage"]) for f in ev["failed_attempts"]] == [(1, "lab"), (2, "prober")]
+        assert ev["failed_attempts"][0]["error"] == UNSTABLE
+        assert "probe it again" in ev["failed_attempts"][1]["error"]
+        assert {o.name: o.properties for o in result.objects}["black_1D_line"] == {Property.BENDABLE}
+        # an object that probed fine the first time says so, with no failures listed
+        first = kb.get("white_3D_cuboid").evidence
+        assert first["attempts"] == 1 and "failed_attempts" not in first
+
+
+def test_the_reasoner_gives_up_after_two_retries(duplicate_scene, tmp_path):
+    lab = FlakyLab(duplicate_scene, "black_1D_line", [ProbeFailed(UNSTABLE)] * 2)
+    prober = RefusingProber(ANSWERS, "black_1D_line", 5)
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        with pytest.raises(ProbeplanError, match=r"probing black_1D_line failed 3 time\(s\); last: .*probe it again"):
+            PropertyReasoner(kb, namers.create("offline"), prober).run(lab)
+        assert [label for label, _ in lab.probes].count("black_1D_line") == 3      # the first try and two more
+        assert kb.get("black_1D_line") is None                                     # nothing learned
+    # with no retries allowed, the first failure is the end
+    lab = FlakyLab(duplicate_scene, "black_1D_line", [ProbeFailed(UNSTABLE)])
+    with KnowledgeBase(tmp_path / "kb2.sqlite") as kb:
+        with pytest.raises(ProbeplanError, match=r"failed 1 time\(s\); last: simulation of black_1D_line"):
+            PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), retries=0).run(lab)
+
+
+def test_an_error_another_attempt_cannot_fix_is_not_retried(duplicate_scene, tmp_path):
+    lab = FlakyLab(duplicate_scene, "black_1D_line", [ProbeplanError("no object at (0.900, 0.900) on the table to probe")])
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb, pytest.raises(ProbeplanError, match="no object at"):
+        PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS)).run(lab)
+    assert [label for label, _ in lab.probes].count("black_1D_line") == 1
+
+
+def test_the_lab_and_the_measured_prober_report_failures_worth_retrying():
+    from probeplan.reasoner.probing.measured import check_grasp
+
+    assert issubclass(ProbeFailed, ProbeplanError)       # still one line and exit 2 on the command line
+    with pytest.raises(ProbeFailed, match="probe it again"):
+        check_grasp({"grippers_closed": 1.0, "grippers_needed": 2.0}, deformed=False)
+    with pytest.raises(ProbeFailed, match="no gripper closed"):
+        check_grasp({"grippers_closed": 0.0, "grippers_needed": 2.0}, deformed=True)
+    check_grasp({"grippers_closed": 1.0, "grippers_needed": 2.0}, deformed=True)   # it gave way: decidable
+    spec = {"geometry": {"shape": "cylinder", "radius": 0.03, "height": 0.05}, "appearance": {"rgba": [1, 1, 1, 1]},
+            "material": {"young_modulus": 1e12, "mass": 1e-7}}
+    from probeplan.lab.simulator import probe_spec
+    from probeplan.lab.spec import parse_spec
+
+    with pytest.raises(ProbeFailed, match="became unstable"):
+        probe_spec(parse_spec(spec, "featherweight.yaml", "featherweight"), ProbeAction.PUSH)
 
 
 # ---------------------------------------------------------------------------------------------- namers

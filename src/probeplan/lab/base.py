@@ -15,8 +15,17 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model import Dimension, ProbeAction
+from ..model import Dimension, ProbeAction, ProbeplanError
 from ..registry import Registry
+
+class ProbeFailed(ProbeplanError):
+    """A probe that did not work this time, though another attempt may: the simulation became unstable,
+    or the grippers did not hold the object well enough for the probe to say anything.
+
+    Raised by a lab's :meth:`Lab.probe` or by a prober deciding from a record; the
+    property reasoner probes the object again before it gives up.
+    """
+
 
 #: The two views of the paper (Sec. 4.1.1, M = 2).
 VIEWS = ("top", "side")
@@ -170,7 +179,11 @@ class Lab(abc.ABC):
 
     @abc.abstractmethod
     def probe(self, target: ProbeTarget, action: ProbeAction) -> ProbeRecord:
-        """Carry out ``action`` then recover on the object at ``target``, capturing before, during and after."""
+        """Carry out ``action`` then recover on the object at ``target``, capturing before, during and after.
+
+        Each call is a new attempt (a simulator draws it afresh); a probe that failed this time raises
+        :class:`ProbeFailed`.
+        """
 
     def close(self) -> None:
         """Release resources (renderers, connections)."""

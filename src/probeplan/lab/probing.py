@@ -29,8 +29,8 @@ from typing import Callable
 
 import numpy as np
 
-from ..model import ProbeAction, ProbeplanError
-from .base import PHASES, ProbeRecord, ProbeTarget, SensingSeries
+from ..model import ProbeAction
+from .base import PHASES, ProbeFailed, ProbeRecord, ProbeTarget, SensingSeries
 from .flex import FlexModel, flex_model, grasp_region
 from .geometry import ObjectModel, deformable_model
 from .mjcf import EE_JOINTS, GROUP_OBJECT, GROUP_ROBOT, station_xml
@@ -333,7 +333,7 @@ class Station:
                     if depth > lim["max_penetration"]:
                         problem = f"a contact penetrated {depth * 1000:.1f} mm (limit {lim['max_penetration'] * 1000:.1f} mm)"
         if problem:
-            raise ProbeplanError(f"simulation of {self.label} became unstable during {self.action.value} at "
+            raise ProbeFailed(f"simulation of {self.label} became unstable during {self.action.value} at "
                                  f"t={t:.2f} s: {problem}")
 
     def _render(self, hidden=()) -> dict[str, np.ndarray]:

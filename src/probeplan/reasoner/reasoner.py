@@ -11,6 +11,13 @@ For every object on the table, in the namer's order:
 
 Repeated objects (``red_3D_cuboid_2``) share their base entry: the first is
 probed, the others are found in K.
+
+A probe can fail and still be worth another try: the lab reports an unstable
+simulation, or the prober refuses a record in which the grippers did not hold
+the object well enough (both raise :class:`~probeplan.lab.base.ProbeFailed`).
+The reasoner then probes the object again, each time a new attempt, up to
+``retries`` more times; the failed attempts go into the evidence, and only when
+every attempt failed does the run stop with the last error.
 """
 
 from __future__ import annotations
@@ -23,7 +30,7 @@ from typing import Callable
 import numpy as np
 
 from ..knowledge import Entry, KnowledgeBase, Provenance
-from ..lab.base import PHASES, Lab, ProbeRecord, Views
+from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, Views
 from ..model import ELASTIC_PROPERTY, ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task
 from .namers import Namer, NamedObject
 from .perception import DetectedObject, Perception, perceive
@@ -32,6 +39,9 @@ from .probing import ProbeDecision, Prober
 #: Where an object's properties came from in this run.
 SOURCE_KB = "kb"
 SOURCE_PROBED = "probed"
+
+#: How many times an object is probed again after a failed attempt before the reasoner gives up.
+PROBE_RETRIES = 2
 
 #: ``progress(description, done, total)``: called as the reasoner works through the objects.
 Progress = Callable[[str, int, int], None]
@@ -135,11 +145,16 @@ class PropertyReasoner:
     unseen object needs it, so a scene of known objects never loads a prober.
     ``out_dir`` (optional) receives, per probed object, its images and sensing
     series under ``probes/<name>/``; their paths go into the object's evidence
-    in K. ``progress`` is told about each step.
+    in K. ``progress`` is told about each step. A failed probe is tried again
+    up to ``retries`` times.
     """
 
     def __init__(self, kb: KnowledgeBase, namer: Namer, prober: Prober | Callable[[], Prober],
-                 out_dir: Path | None = None, progress: Progress | None = None, detector=None) -> None:
+                 out_dir: Path | None = None, progress: Progress | None = None, detector=None,
+                 retries: int = PROBE_RETRIES) -> None:
+        if retries < 0:
+            raise ProbeplanError(f"probe retries must be 0 or more, got {retries}")
+        self.retries = int(retries)
         self.kb = kb
         self.detector = detector          # None: perception's default (classical segmentation)
         self.namer = namer
@@ -201,18 +216,10 @@ class PropertyReasoner:
                                   entry.evidence)
 
         action = ProbeAction.for_dimension(ObjectName.parse(obj.name).dimension)
-        self.progress(f"probing {obj.name} ({action.value})", i, n)
         # The name decides the action and what the target is called; the place comes from perception.
         target = replace(obj.detection.probe_target(), label=obj.name,
                          dimension=ObjectName.parse(obj.name).dimension)
-        t = time.perf_counter()
-        record = lab.probe(target, action)
-        timings["probe"] += time.perf_counter() - t
-
-        self.progress(f"deciding {obj.name} ({self.prober.name})", i, n)
-        t = time.perf_counter()
-        decision = self.prober.decide(record, obj.name)
-        timings["decide"] += time.perf_counter() - t
+        record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
         if decision.property not in possible_properties(obj.name):
             raise ProbeplanError(
                 f"prober {self.prober.name!r} decided {decision.property.value} for {obj.name}, which a "
@@ -223,7 +230,9 @@ class PropertyReasoner:
         files = save_probe(record, self.out_dir / "probes" / obj.name) if self.out_dir is not None else None
         timings["save"] += time.perf_counter() - t
         evidence = {"method": decision.method or self.prober.name, "action": action.value,
-                    "prober": decision.evidence}
+                    "prober": decision.evidence, "attempts": len(failed) + 1}
+        if failed:
+            evidence["failed_attempts"] = failed
         if files is not None:
             evidence.update(images=files.to_dict()["images"], sensing=str(files.sensing),
                             sensing_summary=files.sensing_summary)
@@ -234,3 +243,35 @@ class PropertyReasoner:
         self.progress(f"{obj.name}: {decision.property.word}", i + 1, n)
         return ReasonedObject(obj.name, obj.detection, stored.properties, SOURCE_PROBED, stored.provenance.value,
                               stored.evidence, files, decision)
+
+    def _probe_until_decided(self, lab: Lab, target, action: ProbeAction, name: str, i: int, n: int,
+                             timings: dict[str, float]) -> tuple[ProbeRecord, ProbeDecision, list[dict]]:
+        """Probe and decide, again after a failed attempt (at most ``retries`` more times).
+
+        Returns the record and decision of the attempt that worked and, for each
+        one that failed before it, ``{attempt, stage: lab|prober, error}``.
+        """
+        failed: list[dict] = []
+        attempts = self.retries + 1
+        for attempt in range(1, attempts + 1):
+            again = f", attempt {attempt} of {attempts}" if attempt > 1 else ""
+            self.progress(f"probing {name} ({action.value}{again})", i, n)
+            stage = "lab"
+            try:
+                t = time.perf_counter()
+                try:
+                    record = lab.probe(target, action)
+                finally:
+                    timings["probe"] += time.perf_counter() - t
+                stage = "prober"
+                self.progress(f"deciding {name} ({self.prober.name})", i, n)
+                t = time.perf_counter()
+                try:
+                    decision = self.prober.decide(record, name)
+                finally:
+                    timings["decide"] += time.perf_counter() - t
+            except ProbeFailed as e:
+                failed.append({"attempt": attempt, "stage": stage, "error": str(e)})
+                continue
+            return record, decision, failed
+        raise ProbeplanError(f"probing {name} failed {attempts} time(s); last: {failed[-1]['error']}")

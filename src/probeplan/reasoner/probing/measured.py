@@ -25,7 +25,7 @@ from pathlib import Path
 
 import yaml
 
-from ...lab.base import ProbeRecord
+from ...lab.base import ProbeFailed, ProbeRecord
 from ...model import ELASTIC_PROPERTY, Dimension, ObjectName, ProbeplanError, Property
 from .base import ProbeDecision, Prober, probers
 from .features import measure
@@ -94,10 +94,10 @@ def check_grasp(features: dict, deformed: bool) -> None:
     if held is None or not needed or held >= needed:
         return
     if held < 1:
-        raise ProbeplanError("probe record: no gripper closed on the object, so the action did not act on it; "
+        raise ProbeFailed("probe record: no gripper closed on the object, so the action did not act on it; "
                              "probe it again")
     if not deformed:
-        raise ProbeplanError(f"probe record: only {int(held)} of the {int(needed)} grippers closed on the object "
+        raise ProbeFailed(f"probe record: only {int(held)} of the {int(needed)} grippers closed on the object "
                              "and its shape did not change, which says nothing about its stiffness; probe it again")
 
 
