@@ -4,13 +4,11 @@ from __future__ import annotations
 
 import os
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
+# The GL backend (MUJOCO_GL) is chosen for the whole package in probeplan.lab, before this imports MuJoCo.
+import mujoco
+import numpy as np
 
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..model import ProbeplanError  # noqa: E402
+from ..model import ProbeplanError
 
 _context = None
 _size = (0, 0)
