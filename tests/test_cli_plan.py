@@ -14,16 +14,10 @@ from probeplan.cli import main
 SCRIPTS = Path(__file__).parent / "fixtures" / "scripts"
 
 
-def cli(monkeypatch, capsys, *args: str) -> tuple[int, str, str]:
-    monkeypatch.setattr(sys, "argv", ["probeplan", *args])
-    with pytest.raises(SystemExit) as exc:
-        main()
-    captured = capsys.readouterr()
-    return exc.value.code or 0, captured.out, captured.err
 
 
-def test_plan_instance_json_contract(monkeypatch, capsys):
-    code, out, _ = cli(monkeypatch, capsys, "plan", "--instance", "15", "--json")
+def test_plan_instance_json_contract(cli):
+    code, out, _ = cli("plan", "--instance", "15", "--json")
     assert code == 0
     d = json.loads(out)
     assert d["objects"][4] == {"name": "black_1D_line", "properties": ["is_bendable"]}
@@ -33,14 +27,14 @@ def test_plan_instance_json_contract(monkeypatch, capsys):
     assert isinstance(d["time_s"], float) and "class Action:" in d["python_script"]
 
 
-def test_plan_scene_writes_script_and_pddl(monkeypatch, capsys, tmp_path):
+def test_plan_scene_writes_script_and_pddl(cli, tmp_path):
     scene = tmp_path / "scene.yaml"
     scene.write_text("instruction: Pack all the objects.\nobjects:\n"
                      "  - {name: black_1D_line, properties: [is_bendable]}\n"
                      "  - {name: red_3D_cuboid, properties: [is_plastic]}\n"
                      "  - {name: yellow_2D_rectangle, properties: [is_foldable]}\n")
     out_dir = tmp_path / "out"
-    code, out, _ = cli(monkeypatch, capsys, "plan", "--scene", str(scene), "--json", "--out", str(out_dir),
+    code, out, _ = cli("plan", "--scene", str(scene), "--json", "--out", str(out_dir),
                        "--planner", "fast-downward")
     d = json.loads(out)
     assert code == 0 and d["valid"] and d["planner"] == "fast-downward"
@@ -49,17 +43,17 @@ def test_plan_scene_writes_script_and_pddl(monkeypatch, capsys, tmp_path):
     for name in ("plan.py", "goal.md", "plan.txt", "domain.pddl", "problem.pddl"):
         assert (out_dir / name).is_file()
     assert (out_dir / "plan.txt").read_text().splitlines() == d["plan"]
-    code, out, _ = cli(monkeypatch, capsys, "validate", str(out_dir / "plan.py"), "--goal", str(out_dir / "goal.md"),
+    code, out, _ = cli("validate", str(out_dir / "plan.py"), "--goal", str(out_dir / "goal.md"),
                        "--json")
     assert code == 0 and json.loads(out)["success"] is True
 
 
-def test_validate_the_papers_scripts(monkeypatch, capsys):
-    code, out, _ = cli(monkeypatch, capsys, "validate", str(SCRIPTS / "paper_c1_instance15.py"), "--json")
+def test_validate_the_papers_scripts(cli):
+    code, out, _ = cli("validate", str(SCRIPTS / "paper_c1_instance15.py"), "--json")
     d = json.loads(out)
     assert code == 0 and d["success"] and d["goal_reached"] and d["semantic_errors"] == []
     assert d["syntax_error"] is None and d["blocked"] is None and d["timed_out"] is False
-    code, out, _ = cli(monkeypatch, capsys, "validate", str(SCRIPTS / "paper_a8_replanning.py"), "--json")
+    code, out, _ = cli("validate", str(SCRIPTS / "paper_a8_replanning.py"), "--json")
     d = json.loads(out)
     assert code == 1 and not d["success"] and not d["goal_reached"]
     assert d["semantic_errors"] == ["Cannot push yellow_3D_cuboid", "Cannot push white_3D_cylinder",
@@ -67,23 +61,23 @@ def test_validate_the_papers_scripts(monkeypatch, capsys):
     assert len(d["unreached"]) == 6 and d["output"][-1] == "All task planning is done"
 
 
-def test_validate_reports_a_stopped_script(monkeypatch, capsys, tmp_path):
+def test_validate_reports_a_stopped_script(cli, tmp_path):
     loop = tmp_path / "loop.py"
     loop.write_text("while True:\n    pass\n")
-    code, out, _ = cli(monkeypatch, capsys, "validate", str(loop), "--timeout", "1", "--json")
+    code, out, _ = cli("validate", str(loop), "--timeout", "1", "--json")
     d = json.loads(out)
     assert code == 1 and d["timed_out"] and d["blocked"].startswith("stopped")
 
 
-def test_export_pddl(monkeypatch, capsys, tmp_path):
-    code, out, _ = cli(monkeypatch, capsys, "export-pddl", "--instance", "9", "--out", str(tmp_path), "--json")
+def test_export_pddl(cli, tmp_path):
+    code, out, _ = cli("export-pddl", "--instance", "9", "--out", str(tmp_path), "--json")
     d = json.loads(out)
     assert code == 0 and Path(d["domain"]).read_text().startswith("(define (domain bin_packing-domain)")
     assert "(is_foldable transparent_2d_circle)" in Path(d["problem"]).read_text()
 
 
-def test_bench_planner(monkeypatch, capsys):
-    code, out, _ = cli(monkeypatch, capsys, "bench", "planner", "--sizes", "5,28", "--repeat", "1", "--json")
+def test_bench_planner(cli):
+    code, out, _ = cli("bench", "planner", "--sizes", "5,28", "--repeat", "1", "--json")
     d = json.loads(out)
     assert code == 0 and [r["size"] for r in d["sizes"]] == [5, 28]
     assert all(r["optimal_length_reached"] for r in d["sizes"]) and d["target_met"] is None
@@ -102,8 +96,8 @@ def test_bench_planner(monkeypatch, capsys):
     (["plan", "--instance", "1", "--out", str(SCRIPTS / "paper_c1_instance15.py")], "cannot write to"),
     (["bench", "planner", "--sizes", "ten"], "--sizes must be comma-separated"),
 ])
-def test_bad_input_is_one_line_and_exit_2(monkeypatch, capsys, args, message):
-    code, out, err = cli(monkeypatch, capsys, *args)
+def test_bad_input_is_one_line_and_exit_2(cli, args, message):
+    code, out, err = cli(*args)
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and err.startswith("probeplan: error: ") and message in err
 
@@ -115,10 +109,10 @@ def test_bad_input_is_one_line_and_exit_2(monkeypatch, capsys, args, message):
     ({"objects": [{"name": "black_line"}]}, "malformed object name"),
     ({"objects": [{"name": "black_1D_line", "properties": ["is_plastic", "is_bendable"]}]}, "contradict"),
 ])
-def test_bad_scene_files_are_one_line_and_exit_2(monkeypatch, capsys, tmp_path, scene, message):
+def test_bad_scene_files_are_one_line_and_exit_2(cli, tmp_path, scene, message):
     path = tmp_path / "scene.json"
     path.write_text(json.dumps(scene))
-    code, _, err = cli(monkeypatch, capsys, "plan", "--scene", str(path))
+    code, _, err = cli("plan", "--scene", str(path))
     assert code == 2 and err.count("\n") == 1 and message in err
 
 

@@ -13,16 +13,10 @@ from probeplan.cli import main
 CASSETTES = Path(__file__).parent / "fixtures" / "cassettes"
 
 
-def cli(monkeypatch, capsys, *args: str) -> tuple[int, str, str]:
-    monkeypatch.setattr(sys, "argv", ["probeplan", *args])
-    with pytest.raises(SystemExit) as exc:
-        main()
-    captured = capsys.readouterr()
-    return exc.value.code or 0, captured.out, captured.err
 
 
-def test_model_plan_validates_first_time(monkeypatch, capsys):
-    code, out, _ = cli(monkeypatch, capsys, "plan", "--instance", "15", "--planner", "llm",
+def test_model_plan_validates_first_time(cli):
+    code, out, _ = cli("plan", "--instance", "15", "--planner", "llm",
                        "--llm", f"replay:{CASSETTES / 'instance15.json'}", "--json")
     d = json.loads(out)
     assert code == 0 and d["valid"] is True and d["replans"] == 0
@@ -30,8 +24,8 @@ def test_model_plan_validates_first_time(monkeypatch, capsys):
     assert d["llm"]["calls"] >= 1 and "class Action" in d["python_script"]
 
 
-def test_violating_first_plan_is_repaired_with_one_replan(monkeypatch, capsys, tmp_path):
-    code, out, _ = cli(monkeypatch, capsys, "plan", "--instance", "15", "--planner", "llm", "--domain", "llm",
+def test_violating_first_plan_is_repaired_with_one_replan(cli, tmp_path):
+    code, out, _ = cli("plan", "--instance", "15", "--planner", "llm", "--domain", "llm",
                        "--llm", f"replay:{CASSETTES / 'instance15_replan.json'}", "--out", str(tmp_path), "--json")
     d = json.loads(out)
     assert code == 0 and d["valid"] is True and d["replans"] == 1
@@ -41,12 +35,12 @@ def test_violating_first_plan_is_repaired_with_one_replan(monkeypatch, capsys, t
     assert (tmp_path / "round_0.py").is_file() and (tmp_path / "plan.py").is_file()
 
 
-def test_model_planner_without_a_model_is_one_line(monkeypatch, capsys):
-    code, out, err = cli(monkeypatch, capsys, "plan", "--instance", "15", "--planner", "llm")
+def test_model_planner_without_a_model_is_one_line(cli):
+    code, out, err = cli("plan", "--instance", "15", "--planner", "llm")
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and "need a language model" in err and "Traceback" not in err
 
 
-def test_unknown_domain_choice_is_one_line(monkeypatch, capsys):
-    code, _, err = cli(monkeypatch, capsys, "plan", "--instance", "15", "--domain", "pddl")
+def test_unknown_domain_choice_is_one_line(cli):
+    code, _, err = cli("plan", "--instance", "15", "--domain", "pddl")
     assert code == 2 and "unknown --domain" in err

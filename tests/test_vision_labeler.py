@@ -168,30 +168,20 @@ def test_weights_without_transformers_say_how_to_install(monkeypatch, vit_dir):
 
 # -- the label command ----------------------------------------------------------------------------
 
-def cli(monkeypatch, capsys, *args: str) -> tuple[int, str, str]:
-    from probeplan.cli import main
-
-    monkeypatch.setattr(sys, "argv", ["probeplan", *args])
-    with pytest.raises(SystemExit) as exc:
-        main()
-    captured = capsys.readouterr()
-    return exc.value.code or 0, captured.out, captured.err
-
-
-def test_label_command(vit_dir, tmp_path, monkeypatch, capsys):
+def test_label_command(vit_dir, tmp_path, cli):
     from PIL import Image
 
     path = tmp_path / "obj.png"
     Image.fromarray(rgb(1)).save(path)
     expected, _ = reference_top1(vit_dir, rgb(1))
-    code, out, _ = cli(monkeypatch, capsys, "label", str(path), "--vit-weights", str(vit_dir), "--top", "2", "--json")
+    code, out, _ = cli("label", str(path), "--vit-weights", str(vit_dir), "--top", "2", "--json")
     d = json.loads(out)
     assert code == 0 and d["label"] == expected and d["source"] == "vit" and len(d["classes"]) == 2
-    code, out, _ = cli(monkeypatch, capsys, "label", str(path), "--name", "red_3D_cuboid", "--json")
+    code, out, _ = cli("label", str(path), "--name", "red_3D_cuboid", "--json")
     assert code == 0 and json.loads(out) == {"label": "red_3D_cuboid", "source": "name", "weights": None, "classes": []}
-    code, _, err = cli(monkeypatch, capsys, "label", str(path), "--vit-weights", str(tmp_path / "nope"))
+    code, _, err = cli("label", str(path), "--vit-weights", str(tmp_path / "nope"))
     assert code == 2 and err.strip().splitlines() == [
         f"probeplan: error: ViT weights directory {tmp_path / 'nope'} does not exist"]
     (tmp_path / "bad.png").write_text("not an image")
-    code, _, err = cli(monkeypatch, capsys, "label", str(tmp_path / "bad.png"), "--name", "x")
+    code, _, err = cli("label", str(tmp_path / "bad.png"), "--name", "x")
     assert code == 2 and err.strip() == f"probeplan: error: {tmp_path / 'bad.png'} is not an image"
