@@ -9,7 +9,6 @@ from pathlib import Path
 
 import pytest
 
-from probeplan.cli import main
 
 SCRIPTS = Path(__file__).parent / "fixtures" / "scripts"
 

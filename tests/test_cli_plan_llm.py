@@ -3,12 +3,9 @@
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
-import pytest
 
-from probeplan.cli import main
 
 CASSETTES = Path(__file__).parent / "fixtures" / "cassettes"
 
