@@ -69,3 +69,27 @@ def test_objects_lying_at_an_angle_are_held_by_both_grippers(spec_name, seed):
         assert s["grippers_closed"] == 2 and s["travel_ratio"] > 0.6, s
         closed = rec.sensing.extra["grippers_closed"][np.array(rec.sensing.phase) == "hold"]
         assert closed.min() == 2
+
+
+def test_the_robot_looks_where_it_put_the_object_before_grasping():
+    """At the station the object lies up to a centimetre off; located in the station's top view, a thin rod
+    is still caught by both grippers (this seed put the cable 9 mm off and turned 3°)."""
+    located = []
+    original = Station._aim_at
+
+    def spy(self, centre):
+        located.append((np.array(centre), np.array(self.place_offset)))
+        original(self, centre)
+
+    Station._aim_at = spy
+    try:
+        with labs.create("mujoco") as lab:
+            lab.setup(LabScene(["paper_10"]), seed=2113914071)
+            obj = max(perceive(lab.capture(), lab.capture_background()).objects, key=lambda o: o.extent[0] * o.extent[1])
+            rec = lab.probe(obj.probe_target(), ProbeAction.BEND)
+    finally:
+        Station._aim_at = original
+    (centre, truth), = located
+    assert np.linalg.norm(truth) > 0.01                      # it really was put down off centre
+    assert np.linalg.norm(centre - truth) < 0.002
+    assert summarize(rec)["grippers_closed"] == 2

@@ -105,7 +105,11 @@ class Station:
         self.place_offset = place.uniform(-1, 1, 2) * j["station_offset"]
         self.place_yaw = math.radians(place.uniform(-1, 1) * j["station_yaw"])
         self._plan_geometry()
-        xml, self.body_names = station_xml(cfg, spec, self.objm, cams, lights, self.homes, self.grasp_bodies,
+        # Every gripper gets its (inactive) grasp constraint now; which piece it closes on, if any, is settled
+        # when it closes, because the robot looks where the object lies before it reaches for it.
+        welds = (self.grasp_bodies if self.flex or action is ProbeAction.PUSH
+                 else {ee: self.grasp_bodies.get(ee, 0) for ee in self.grasp_points})
+        xml, self.body_names = station_xml(cfg, spec, self.objm, cams, lights, self.homes, welds,
                                            pad=action is ProbeAction.PUSH, roles=self.roles,
                                            side_grasp=("ee_b",) if action is ProbeAction.FOLD else (),
                                            place=(self.place_offset, self.place_yaw))
@@ -121,9 +125,9 @@ class Station:
         if self.flex:
             self._weld = {}
             self._grips = {ee: [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}_{k}")
-                                for k in range(len(self.body_names))] for ee in self.grasp_bodies}
+                                for k in range(len(self.body_names))] for ee in welds}
         else:
-            self._weld = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}") for ee in self.grasp_bodies}
+            self._weld = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}") for ee in welds}
             self._grips = {ee: [eq] for ee, eq in self._weld.items()}
 
     # ------------------------------------------------------------------ where to act
@@ -152,7 +156,10 @@ class Station:
             self.grasp_points["ee_b"] = np.array([length / 2 - inset, 0.0, top])
             self.homes = {ee: p + off + np.array([spread * (-1 if ee == "ee_a" else 1), 0, 0])
                           for ee, p in self.grasp_points.items()}
-        # A gripper closes on the piece of the object nearest its fingertips, if any is within reach.
+        self._find_grasp_bodies()
+
+    def _find_grasp_bodies(self) -> None:
+        """A gripper closes on the piece of the object nearest its fingertips, if any is within reach."""
         self.grasp_bodies: dict[str, int] = {}
         if self.action is ProbeAction.PUSH:
             return
@@ -169,6 +176,45 @@ class Station:
                 continue
             d = [np.linalg.norm(np.array(b.pos) - local) for b in self.objm.bodies]
             self.grasp_bodies[ee] = int(np.argmin(d))
+
+    def _locate(self, top: np.ndarray, empty: np.ndarray) -> np.ndarray | None:
+        """Where the object lies at the station, from the station's top camera: the world x, y of the centre of
+        its footprint, or None when the camera does not show it clearly.
+
+        The robot put the object down only roughly centred; it looks before it grasps, as a real robot
+        would, so the fingers close on a thin rod even when it lies a centimetre off.
+        """
+        import cv2
+
+        a, b = top.astype(np.int32), empty.astype(np.int32)
+        differs = np.abs(a - b).sum(axis=2) > 30
+        # a shadow on the table is darker with the same chromaticity; it is not the object
+        ca, cb = a / (a.sum(axis=2, keepdims=True) + 1e-6), b / (b.sum(axis=2, keepdims=True) + 1e-6)
+        shadow = (a.sum(axis=2) < b.sum(axis=2)) & (np.abs(ca - cb).sum(axis=2) < 0.045)
+        mask = (differs & ~shadow).astype(np.uint8)
+        n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        if n < 2:
+            return None
+        k = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+        if stats[k, cv2.CC_STAT_AREA] < 50:
+            return None
+        vs, us = np.nonzero(labels == k)
+        cam = self.cameras["top"]
+        z = self.table_h + self.target.height / 2
+        T = np.asarray(cam.world_to_camera)
+        R, tr = T[:3, :3], T[:3, 3]
+        rays = np.linalg.solve(np.asarray(cam.K), np.vstack([us + 0.5, vs + 0.5, np.ones(len(us))])).T @ R
+        origin = -R.T @ tr
+        pts = origin + rays * ((z - origin[2]) / rays[:, 2:3])
+        centre = (pts[:, :2].min(axis=0) + pts[:, :2].max(axis=0)) / 2
+        # an estimate far from where the object was put down is a bad picture, not the object
+        return centre if np.linalg.norm(centre) < 0.05 else None
+
+    def _aim_at(self, centre: np.ndarray) -> None:
+        """Move every grasp point (and the pad) with the object's located centre."""
+        for p in self.grasp_points.values():
+            p[:2] += centre
+        self._find_grasp_bodies()
 
     def plan(self) -> Plan:
         act = self.cfg["actions"]
@@ -265,6 +311,9 @@ class Station:
             self._grasp_flex()
             return
         for ee, eq in self._weld.items():
+            if ee not in self.grasp_bodies:
+                continue                             # nothing of the object within this gripper's reach
+            m.eq_obj2id[eq] = self._obj_bodies[self.grasp_bodies[ee]]
             b1, b2 = m.eq_obj1id[eq], m.eq_obj2id[eq]
             q1inv = np.zeros(4)
             mujoco.mju_negQuat(q1inv, d.xquat[b1])
@@ -354,7 +403,9 @@ class Station:
         other = "ee_b" if plan.acting == "ee_a" else "ee_a"
         t, step = 0.0, 0
         self._command(plan.segments[0].poses(0.0))
-        for seg in plan.segments:
+        segments = list(plan.segments)
+        while segments:
+            seg = segments.pop(0)
             if seg.on_start:
                 seg.on_start()
             n = max(1, int(round(seg.duration / dt)))
@@ -386,6 +437,13 @@ class Station:
             if seg.phase == "settle":
                 images["before"] = self._render()
                 background = self._render(hidden=(GROUP_OBJECT, GROUP_ROBOT))  # the empty station
+                # look where the object lies before reaching for it; the robot knows where its own arms
+                # are, so it leaves them out of the picture it locates the object in
+                centre = self._locate(self.renderer.render(d, "top", hidden_groups=(GROUP_ROBOT,)), background["top"])
+                if centre is not None:
+                    self._aim_at(centre)
+                    plan = self.plan()
+                    segments = list(plan.segments[1:])
             elif seg.phase == "hold":
                 images["during"] = self._render()
         images["after"] = self._render()
