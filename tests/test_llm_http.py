@@ -201,3 +201,29 @@ def test_the_planning_path_over_http_recorded_then_replayed(server, tmp_path):
     replayed = create_chat_model(f"replay:{cassette}")
     assert ScriptWriter(replayed, task).write() == script
     assert replayed.usage_report()["tokens_in"] == live.usage_report()["tokens_in"] == sum(100 + i for i in range(7))
+
+
+def test_probeplan_run_against_a_local_server_with_only_its_base_url(server, tmp_path, cli):
+    """The paper's whole method through `probeplan run`, every model stage answered over HTTP by a local
+    OpenAI-compatible server, with no key set: the server replays the instance-15 answers in the order
+    a recorded run asked for them."""
+    from pathlib import Path
+
+    stages = ["--naming", "llm", "--probing", "robot", "--domain", "llm", "--planner", "llm", "--quiet", "--json"]
+    cassette = Path(__file__).parent / "fixtures" / "cassettes" / "instance15.json"
+    recording = tmp_path / "recorded.json"
+    code, _, err = cli("run", "--instance", "15", *stages, "--llm", f"record:{recording}=replay:{cassette}",
+                       "--kb", str(tmp_path / "kb1.sqlite"), "--out", str(tmp_path / "replayed"))
+    assert code == 0, err
+    exchanges = json.loads(recording.read_text())["exchanges"]
+    server.behaviours = [("ok", e["answer"], 40, 4) for e in exchanges]
+
+    code, out, err = cli("run", "--instance", "15", *stages, "--llm", "openai:local-model?timeout=5&retries=1",
+                         "--kb", str(tmp_path / "kb2.sqlite"), "--out", str(tmp_path / "live"))
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["validation"]["success"] is True and d["replans"] == 0
+    assert d["llm"]["calls"] == len(exchanges) == len(server.requests)
+    assert d["llm"]["tokens_in"] == 40 * len(exchanges)
+    assert {o["source"] for o in d["objects"]} == {"probed"}
+    assert all(r["auth"] == f"Bearer {LOCAL_SERVER_KEY}" for r in server.requests)
