@@ -9,6 +9,8 @@ library's progress bars and notices off the user's terminal.
 
 from __future__ import annotations
 
+from typing import Any
+
 import json
 from pathlib import Path
 
@@ -52,3 +54,22 @@ def quiet_transformers() -> None:
 
     hf_logging.set_verbosity_error()
     hf_logging.disable_progress_bar()
+
+
+def load_pretrained(path: str, model_class: str, processor_class: str, user: str, what: str) -> tuple[Any, Any]:
+    """A transformers model (in eval mode) and its processor, from the local directory ``path`` only.
+
+    ``user`` names what needs them (for the install hint) and ``what`` the model (for load errors).
+    """
+    try:
+        import torch  # noqa: F401
+        import transformers
+    except ImportError:
+        raise ProbeplanError(f"{user} needs transformers and torch: {INSTALL_HINT}") from None
+    quiet_transformers()
+    try:
+        processor = getattr(transformers, processor_class).from_pretrained(path, local_files_only=True)
+        model = getattr(transformers, model_class).from_pretrained(path, local_files_only=True)
+    except LOAD_ERRORS as e:
+        raise ProbeplanError(f"cannot load {what} from {path}: {first_line(e)}") from None
+    return model.eval(), processor

@@ -20,8 +20,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..local_models import INSTALL_HINT, LOAD_ERRORS, check_model_dir, first_line, quiet_transformers
-from ..model import ProbeplanError
+from ..local_models import check_model_dir, load_pretrained
 from .chat import ImageLike, to_png
 
 ENV_VAR = "PROBEPLAN_VIT"
@@ -79,18 +78,7 @@ def _plain(label: str) -> str:
 
 @lru_cache(maxsize=2)
 def _load(path: str) -> tuple[Any, Any]:
-    try:
-        import torch  # noqa: F401
-        from transformers import AutoImageProcessor, ViTForImageClassification
-    except ImportError:
-        raise ProbeplanError(f"the ViT labeller needs transformers and torch: {INSTALL_HINT}") from None
-    quiet_transformers()
-    try:
-        processor = AutoImageProcessor.from_pretrained(path, local_files_only=True)
-        model = ViTForImageClassification.from_pretrained(path, local_files_only=True)
-    except LOAD_ERRORS as e:
-        raise ProbeplanError(f"cannot load the ViT from {path}: {first_line(e)}") from None
-    return model.eval(), processor
+    return load_pretrained(path, "ViTForImageClassification", "AutoImageProcessor", "the ViT labeller", "the ViT")
 
 
 def load_labeller(weights: str | os.PathLike | None = None) -> VitLabeller | None:

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ...local_models import INSTALL_HINT, LOAD_ERRORS, check_model_dir, first_line, quiet_transformers
+from ...local_models import check_model_dir, load_pretrained
 from ...model import ProbeplanError
 
 ENV_VAR = "PROBEPLAN_GDINO"
@@ -111,18 +111,8 @@ def weights_dir(weights: str | os.PathLike | None) -> Path:
 
 @lru_cache(maxsize=2)
 def _load(path: str) -> tuple[Any, Any]:
-    try:
-        import torch  # noqa: F401
-        from transformers import GroundingDinoForObjectDetection, GroundingDinoProcessor
-    except ImportError:
-        raise ProbeplanError(f"the grounding-dino detector needs transformers and torch: {INSTALL_HINT}") from None
-    quiet_transformers()
-    try:
-        processor = GroundingDinoProcessor.from_pretrained(path, local_files_only=True)
-        model = GroundingDinoForObjectDetection.from_pretrained(path, local_files_only=True)
-    except LOAD_ERRORS as e:
-        raise ProbeplanError(f"cannot load Grounding DINO from {path}: {first_line(e)}") from None
-    return model.eval(), processor
+    return load_pretrained(path, "GroundingDinoForObjectDetection", "GroundingDinoProcessor",
+                           "the grounding-dino detector", "Grounding DINO")
 
 
 def load(weights: str | os.PathLike | None = None) -> tuple[Any, Any]:
