@@ -7,7 +7,6 @@ import json
 import sqlite3
 import sys
 from datetime import datetime
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -16,7 +16,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from probeplan import dataset
 from probeplan.lab import LabScene, labs
-from probeplan.lab.spec import library_names, load_spec_file, parse_spec, resolve_spec
+from probeplan.lab.spec import library_names, parse_spec, resolve_spec
 from probeplan.lab.simulator import instance_scene, scene_from_file
 from probeplan.model import Dimension, ProbeplanError
 

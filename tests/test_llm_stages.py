@@ -1,7 +1,6 @@
 """The language-model stages driven by replay cassettes written in the paper's answer formats."""
 
 import json
-import re
 import subprocess
 import sys
 from pathlib import Path

@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 import pytest
 
-from probeplan.model import Dimension, ObjectName, ProbeplanError
+from probeplan.model import ObjectName, ProbeplanError
 from probeplan.reasoner.perception.colors import Palette, default_palette, table_blend
 from probeplan.reasoner.perception.naming import Measurements, dimension_and_shape, measure_footprint
 

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -19,7 +18,7 @@ from probeplan.lab.base import LabScene, ProbeFailed, ProbeRecord, ProbeTarget, 
 from probeplan.lab.simulator import instance_scene
 from probeplan.llm import ReplayChat
 from probeplan.model import Dimension, ProbeAction, ProbeplanError, Property
-from probeplan.reasoner.namers import LLMNamer, NamedObject, Namer, match_names, namers
+from probeplan.reasoner.namers import LLMNamer, Namer, match_names, namers
 from probeplan.reasoner.probing import ProbeDecision, Prober, probers
 from probeplan.reasoner.reasoner import PropertyReasoner
 
