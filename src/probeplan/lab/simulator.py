@@ -160,15 +160,10 @@ def probe_spec(spec: ObjectSpec, action: ProbeAction, seed: int = 0, world: dict
 
 def scene_from_file(path: Path | str) -> LabScene:
     """A scene file: YAML with ``objects`` (spec names or paths, relative to the file), optional ``name`` and ``instruction``."""
-    import yaml
+    from .spec import read_yaml
 
     path = Path(path)
-    if not path.is_file():
-        raise ProbeplanError(f"scene file not found: {path}")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as e:
-        raise ProbeplanError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
+    data = read_yaml(path, "scene file")
     if isinstance(data, list):
         data = {"objects": data}
     if not isinstance(data, dict) or not isinstance(data.get("objects"), list) or not data["objects"]:

@@ -303,15 +303,20 @@ def parse_spec(data: Any, where: str, default_name: str) -> ObjectSpec:
     )
 
 
-def load_spec_file(path: Path | str) -> ObjectSpec:
+def read_yaml(path: Path | str, what: str):
+    """The YAML content of ``path``; a missing file or bad YAML is one clear error naming ``what`` it was."""
     path = Path(path)
     if not path.is_file():
-        raise ProbeplanError(f"spec file not found: {path}")
+        raise ProbeplanError(f"{what} not found: {path}")
     try:
-        data = yaml.safe_load(path.read_text())
+        return yaml.safe_load(path.read_text())
     except yaml.YAMLError as e:
         raise ProbeplanError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
-    return parse_spec(data, str(path), path.stem)
+
+
+def load_spec_file(path: Path | str) -> ObjectSpec:
+    path = Path(path)
+    return parse_spec(read_yaml(path, "spec file"), str(path), path.stem)
 
 
 # --------------------------------------------------------------------------- the bundled library
