@@ -196,7 +196,8 @@ def records():
     from probeplan.lab.spec import resolve_spec
 
     out = {}
-    for spec, name in (("paper_07", "yellow_2D_rectangle"), ("paper_05", "white_3D_cylinder")):
+    for spec, name in (("paper_07", "yellow_2D_rectangle"), ("paper_05", "white_3D_cylinder"),
+                       ("lookalike_C", "yellow_2D_rectangle_2")):
         s = resolve_spec(spec)
         out[name] = probe_spec(s, ProbeAction.for_dimension(s.dimension), seed=3)
     return out
@@ -221,6 +222,29 @@ def test_registered_prober_decides_with_evidence(records):
     import json
 
     json.dumps(d.to_dict())                     # evidence is JSON-able, for the knowledge base and the report
+
+
+def test_a_sheet_that_keeps_its_crease_stands_up_after_recovery(records):
+    # paper_07 (cloth) and lookalike_C (a creasing sheet) look the same; after the fold only C stays raised
+    cloth = probers.create("measured").decide(records["yellow_2D_rectangle"], "yellow_2D_rectangle")
+    sheet = probers.create("measured").decide(records["yellow_2D_rectangle_2"], "yellow_2D_rectangle_2")
+    assert cloth.property is Property.FOLDABLE and sheet.property is Property.PLASTIC
+    assert cloth.evidence["measurements"]["lift_after"] < 0.05 < 0.3 < sheet.evidence["measurements"]["lift_after"]
+
+
+def test_fold_change_after_is_the_larger_of_footprint_loss_and_lift():
+    from probeplan.reasoner.probing.features import _changes
+
+    base = {"before_hull_area_m2": 0.045, "during_hull_area_m2": 0.024, "before_length_m": 0.25}
+    # a crease that sprang mostly open: little footprint lost, but the raised half stands 8 cm off the table
+    sprung = _changes({**base, "after_hull_area_m2": 0.0374, "rise_after_m": 0.084}, Dimension.D2)
+    assert sprung["footprint_change_after"] == pytest.approx(0.169, abs=1e-3)
+    assert sprung["lift_after"] == pytest.approx(0.672, abs=1e-3)
+    assert sprung["change_after"] == sprung["lift_after"] and sprung["residual"] > 1.0
+    # flat again (a sheet that sinks a little in the side view lifts nothing): the footprint decides
+    flat = _changes({**base, "after_hull_area_m2": 0.0449, "rise_after_m": -0.002}, Dimension.D2)
+    assert flat["lift_after"] == 0.0 and flat["change_after"] == pytest.approx(1 - 0.0449 / 0.045)
+    assert flat["residual"] < 0.01
 
 
 def test_push_evidence_has_the_sensed_indentation(records):

@@ -18,6 +18,10 @@ the action of its dimension is designed to change, compared across the captures:
   onto the other halves it; lying flat again the sheet spans all of it wherever
   it slid to, and an arm lying across a sheet hides part of it without
   shrinking the region it spans. Changes are fractions of the area before.
+  *After* recovery the sheet must also lie flat again: a crease that stays but
+  springs partly open returns much of the footprint while its raised half
+  stands up off the table, which the side view measures as a rise (in units of
+  half the sheet's length). The change after is the larger of the two.
 - 3D (push): the object's height. While the pad presses, it hides the pressed
   top from both cameras, so the change *during* is what the robot felt: how
   far the surface gave way after contact, as a fraction of the contact height.
@@ -361,7 +365,8 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
 #: What ``change_during`` and ``change_after`` are measured on, per dimension (for the evidence).
 PRINCIPAL_MEASURE = {
     Dimension.D1: "top-view spread across the rod's axis, per spread along it before (increase since before)",
-    Dimension.D2: "area of the top-view footprint's convex hull (fraction lost since before)",
+    Dimension.D2: "area of the top-view footprint's convex hull (fraction lost since before); after, also the "
+                  "side-view rise of the sheet off the table (per half its length), whichever is larger",
     Dimension.D3: "height: sensed indentation fraction during, side-view height lost after",
 }
 
@@ -378,7 +383,12 @@ def _changes(f: dict[str, float], dimension: Dimension) -> dict:
         # it. The hull, not the visible pixels: an arm lying across a sheet that did not fold hides part of it
         # without shrinking the region it spans
         out["change_during"] = 1.0 - _ratio(f["during_hull_area_m2"], f["before_hull_area_m2"])
-        out["change_after"] = 1.0 - _ratio(f["after_hull_area_m2"], f["before_hull_area_m2"])
+        out["footprint_change_after"] = 1.0 - _ratio(f["after_hull_area_m2"], f["before_hull_area_m2"])
+        # a crease that stays but springs partly open gives back much of the footprint, yet its raised half
+        # no longer lies on the table: the side view sees the sheet stand up. The rise is counted in units
+        # of half the sheet's length, the height its folded half reaches standing upright
+        out["lift_after"] = _ratio(max(f["rise_after_m"], 0.0), 0.5 * f["before_length_m"])
+        out["change_after"] = max(out["footprint_change_after"], out["lift_after"])
     else:
         # the pad hides the pressed top from both cameras while it pushes, but the robot feels it:
         # how far the surface gave way after contact, as a fraction of the height where contact began

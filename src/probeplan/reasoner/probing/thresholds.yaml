@@ -1,7 +1,7 @@
 # Thresholds of the measured prober's decision tree (probeplan.reasoner.probing.measured).
 # Written by: probeplan calibrate probing --seeds 1-10 --out /tmp/calibrate-probing --workers 2 --install
 # Seeds: 1, 2, 3, 4, 5, 6, 7, 8, 9, 10
-# Date: 2026-12-13 18:19 UTC
+# Date: 2026-12-13 19:08 UTC
 # Fitted on the paper's 14 objects only (ground truth used to fit, never by the prober);
 # each threshold is the middle of the widest gap between the two classes of its node.
 thresholds:
@@ -41,8 +41,8 @@ fit:
         lower_class_max: 0.0311
         upper_class_min: 1.1855
       2D:
-        lower_class_max: 0.005
-        upper_class_min: 0.9401
+        lower_class_max: 0.027
+        upper_class_min: 1.5388
       3D:
         lower_class_max: 0.0002
         upper_class_min: 0.6695
