@@ -10,9 +10,9 @@ DEBS    := libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libglvnd0 util-linux
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: setup debs demo test bench clean
+.PHONY: setup debs bytecode demo test bench clean
 
-setup: debs $(STAMP)
+setup: debs $(STAMP) bytecode
 
 debs:
 	@missing=""; for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
@@ -27,6 +27,12 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[test]'
 	@touch $(STAMP)
+
+# An editable install leaves the package's own modules uncompiled, and a shell that sets
+# PYTHONDONTWRITEBYTECODE never caches them: every `probeplan` would compile them again (about 0.7 s
+# of each run). Compiling here is quick when nothing changed, and stale files are never used.
+bytecode: $(STAMP)
+	@$(PY) -m compileall -q src >/dev/null
 
 # The whole method on paper instance 15: find, name and probe the six objects, plan, validate, report.
 # The knowledge base lives inside out/demo and is started afresh, so every `make demo` probes all six

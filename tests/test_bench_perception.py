@@ -57,7 +57,11 @@ def test_offline_detection_and_naming_share_scenes(tmp_path):
     assert {r["result"]["scene_seed"] for r in det.records} == {r["result"]["scene_seed"] for r in nam.records}
     report = (tmp_path / "report.md").read_text()
     assert "Detection per input variant (Table 1b)" in report and "Naming per object (Table 1a)" in report
-    assert "| 5 | 0 | – | – | – | 100.00 | 71.88 | 71.88 |" in report      # object 5 not in instance 1
+    assert "| 5 | 0 | – | – | – | – | 100.00 | 71.88 | 71.88 |" in report      # object 5 not in instance 1
+    # colour is scored apart from the total, over every name, and checked against its target
+    colour_ok = [o["color_ok"] for r in nam.records for o in r["result"]["objects"]]
+    assert nam.summary.metrics["offline"]["color"] == round(100.0 * sum(colour_ok) / len(colour_ok), 2)
+    assert any(t["target"] == "offline colour ≥ 95 %" for t in nam.summary.targets)
     assert (tmp_path / "detection" / "table1b_detection.png").exists()
     assert (tmp_path / "naming" / "table1a_naming_offline.png").exists()
 

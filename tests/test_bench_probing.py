@@ -98,8 +98,12 @@ def test_measured_prober_on_a_lookalike_pair(tmp_path):
         assert r["action"] == "push" and r["name"] == "white_3D_cylinder"
         assert r["correct"] == (r["decided"] == r["truth"]) and Property(r["decided"])
         assert r["evidence"]                                 # the prober says why
-    assert {t["target"] for t in run.summary.targets} == {"measured ≥ 98 % overall (objects 1–14)",
-                                                          "measured ≥ 98 % on the look-alikes"}
+    assert {t["target"] for t in run.summary.targets} == {
+        "measured ≥ 98 % overall (objects 1–14)", "measured ≥ 98 % on the look-alike experiment (5, A, B, 7, C)",
+        "measured ≥ 98 % on the look-alikes A, B, C"}
+    # A alone is scored apart from its twin 5
+    assert run.summary.metrics["lookalikes_only"]["measured"] == (100.0 if by["A"]["correct"] else 0.0)
     report = (tmp_path / "report.md").read_text()
     assert "### Look-alike objects (Fig. 8)" in report and "| 3D (5, A, B) |" in report
+    assert "| look-alikes alone (A, B, C) |" in report
     assert (tmp_path / "probing" / "fig8b_lookalikes.png").exists()

@@ -94,14 +94,14 @@ class NamingBenchmark(Benchmark):
         objects = sorted({i for r in rates.values() for i in r} | set(pp), key=index_order)
         cols = ["object"]
         for m in methods:
-            cols += [f"{m}: names", f"{m}: dim %", f"{m}: shape %", f"{m}: total %"]
+            cols += [f"{m}: names", f"{m}: dim %", f"{m}: shape %", f"{m}: total %", f"{m}: colour %"]
         cols += ["paper: dim %", "paper: shape %", "paper: total %"]
         rows = []
         for idx in objects:
             row: list = [idx]
             for m in methods:
                 r = rates[m].get(idx, {})
-                row += [r.get("n", 0), r.get("dim"), r.get("shape"), r.get("total")]
+                row += [r.get("n", 0), r.get("dim"), r.get("shape"), r.get("total"), r.get("color")]
             p = pp.get(idx, {})
             row += [p.get("dim"), p.get("shape"), p.get("total")]
             rows.append(row)
@@ -110,8 +110,8 @@ class NamingBenchmark(Benchmark):
             objs = [o for r in records if r["method"] == m for o in r["result"]["objects"]]
             n = len(objs)
             totals += [n, pct(sum(o["dim_ok"] for o in objs), n), pct(sum(o["shape_ok"] for o in objs), n),
-                       pct(sum(o["dim_ok"] and o["shape_ok"] for o in objs), n)]
-            s.metrics[m] = {"names": n, "total": totals[-1], "by_object": rates[m],
+                       pct(sum(o["dim_ok"] and o["shape_ok"] for o in objs), n), pct(sum(o["color_ok"] for o in objs), n)]
+            s.metrics[m] = {"names": n, "total": totals[-2], "color": totals[-1], "by_object": rates[m],
                             "worst_object": min(rates[m].items(), key=lambda kv: kv[1]["total"])[0] if rates[m] else None}
         totals += [None, None, None]
         rows.append(totals)
@@ -119,7 +119,8 @@ class NamingBenchmark(Benchmark):
             "Naming per object (Table 1a)", cols, rows,
             note=f"Per object over every occurrence in the instances × trials; the paper names "
                  f"{paper('naming')['names']} objects (184 occurrences × 10) with GPT-4o and BB+Graph detection. "
-                 "Total: dimension and shape both right. Colour is not scored in the total."))
+                 "Total: dimension and shape both right. Colour is scored apart, as in the paper not part of "
+                 "the total."))
         s.metrics["headline"] = [f"{m}: {s.metrics[m]['total']} % of {s.metrics[m]['names']} names right; worst "
                                  f"object {s.metrics[m]['worst_object']} "
                                  f"({rates[m][s.metrics[m]['worst_object']]['total']} %)"
@@ -128,6 +129,9 @@ class NamingBenchmark(Benchmark):
             worst = min(r["total"] for r in rates["offline"].values())
             s.targets.append({"target": "offline naming ≥ 99 % on every object", "measured": f"lowest {worst} %",
                               "met": worst >= 99.0})
+            color = s.metrics["offline"]["color"]
+            s.targets.append({"target": "offline colour ≥ 95 %", "measured": f"{color} %",
+                              "met": color is not None and color >= 95.0})
         return s
 
     def headline_rows(self, summary: Summary) -> list[list]:
@@ -141,6 +145,8 @@ class NamingBenchmark(Benchmark):
             rows.append([m, f"dimension and shape right, all {r['names']} names (%)", r["total"], None])
             rows.append([m, "lowest object (%)", f"{r['by_object'][w]['total']:.2f} (object {w})",
                          f"{worst_paper[1]['total']:.2f} (object {worst_paper[0]})"])
+            if r.get("color") is not None:
+                rows.append([m, f"colour right, all {r['names']} names (%)", r["color"], None])
         return rows
 
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:

@@ -30,6 +30,8 @@ from .scoring import index_order, pct
 from .trial import Trial
 
 LOOKALIKE_CASES = ("5", "A", "B", "7", "C")
+#: The look-alikes themselves, made for this lab: they look like objects 5 and 7 but behave otherwise.
+LOOKALIKE_ONLY = ("A", "B", "C")
 LOOKALIKE_METHODS = ("robot", "robot+tree", "measured")
 TRUTH_FILE = "truth.yaml"
 _LETTER = {Property.RIGID: "R", Property.BENDABLE: "B", Property.FOLDABLE: "F", Property.COMPRESSIBLE: "C",
@@ -181,7 +183,8 @@ class ProbingBenchmark(Benchmark):
         for c in present:
             o = paper_object(c)
             rows.append([c, o.name, _LETTER[truth[o.spec]]] + [self._accuracy(records, m, {c})[0] for m in ms] + [None])
-        groups = [("3D (5, A, B)", {"5", "A", "B"}), ("2D (7, C)", {"7", "C"}), ("all five", set(LOOKALIKE_CASES))]
+        groups = [("3D (5, A, B)", {"5", "A", "B"}), ("2D (7, C)", {"7", "C"}),
+                  ("look-alikes alone (A, B, C)", set(LOOKALIKE_ONLY)), ("all five", set(LOOKALIKE_CASES))]
         paper_col = {"3D (5, A, B)": ", ".join(f"{m} {v:.2f}" for m, v in pl["three_d"].items()),
                      "all five": f"{pl['overall']:.2f} (robot and robot+tree)"}
         for label, ids in groups:
@@ -191,10 +194,18 @@ class ProbingBenchmark(Benchmark):
             note="Objects 5, A, B look alike (white_3D_cylinder), as do 7 and C (yellow_2D_rectangle). "
                  "The paper gives aggregates only."))
         s.metrics["lookalikes"] = {m: self._accuracy(records, m, set(present))[0] for m in ms}
+        # the objects made to fool appearance, without their twins from the paper's set
+        only = set(LOOKALIKE_ONLY) & set(present)
+        if only:
+            s.metrics["lookalikes_only"] = {m: self._accuracy(records, m, only)[0] for m in ms}
         if "measured" in ms:
             acc = s.metrics["lookalikes"]["measured"]
-            s.targets.append({"target": "measured ≥ 98 % on the look-alikes", "measured": f"{acc} %",
-                              "met": acc is not None and acc >= 98.0})
+            s.targets.append({"target": "measured ≥ 98 % on the look-alike experiment (5, A, B, 7, C)",
+                              "measured": f"{acc} %", "met": acc is not None and acc >= 98.0})
+            if only:
+                acc = s.metrics["lookalikes_only"]["measured"]
+                s.targets.append({"target": "measured ≥ 98 % on the look-alikes A, B, C", "measured": f"{acc} %",
+                                  "met": acc is not None and acc >= 98.0})
 
     def _user_table(self, s: Summary, records: list[dict], methods: list[str], opts: SweepOptions) -> None:
         truth = user_truth(opts.objects_dir)
@@ -233,6 +244,8 @@ class ProbingBenchmark(Benchmark):
         rows += [[m, "accuracy, look-alikes 5, A, B, 7, C (%)", v,
                   f"{pl['overall']:.2f} (robot and robot+tree together)"]
                  for m, v in summary.metrics.get("lookalikes", {}).items()]
+        rows += [[m, "accuracy, look-alikes A, B, C alone (%)", v, None]
+                 for m, v in summary.metrics.get("lookalikes_only", {}).items()]
         return rows
 
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
