@@ -120,8 +120,9 @@ def _summary(run: dict) -> list[Block]:
             ["probing", st["probing"], _STAGE_WORDS["probing"].get(st["probing"], "")],
             ["domain", st["domain"], _STAGE_WORDS["domain"].get(st["domain"], "")],
             ["planner", st["planner"], _STAGE_WORDS["planner"].get(st["planner"], run["planner"])],
-            ["language model", st["llm"], "" if st["llm"] == "offline" else "one model for every model stage"],
-            ["knowledge base", run["kb"], ""]]
+            ["language model", st["llm"], "none called: every stage ran offline" if st["llm"] == "offline"
+             else "one model for every model stage"],
+            ["knowledge base", run["kb"], "where learned properties are kept, with their evidence, for later runs"]]
     blocks += [Nav(_SECTIONS), Table(["stage", "choice", "what it means"], rows)]
     if run["warnings"]:
         blocks += [Heading(3, "Warnings"), Bullets(run["warnings"])]
