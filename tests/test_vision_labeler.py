@@ -98,7 +98,7 @@ def test_flag_beats_environment_and_old_variable_is_read(vit_dir, tmp_path, monk
     assert labeler.load_labeller(vit_dir).path == vit_dir.resolve()
     monkeypatch.delenv(labeler.ENV_VAR)
     monkeypatch.setenv("PROBEPLAN_VIT_MODEL", str(vit_dir))
-    assert labeler.vit_model_dir() == vit_dir.resolve()
+    assert labeler.load_labeller().path == vit_dir.resolve()
     assert labeler.load_labeller().classify(rgb(0), top=99)[-1].score > 0      # top is capped at the classes
     assert len(labeler.load_labeller().classify(rgb(0), top=99)) == len(LABELS)
 
@@ -136,23 +136,19 @@ def test_image_name_probing_shows_the_fallback_label(tmp_path):
 
 # -- bad weights ----------------------------------------------------------------------------------
 
-def test_configured_but_bad_weights_are_one_clear_error(tmp_path, monkeypatch, vit_dir):
-    monkeypatch.setenv(labeler.ENV_VAR, str(tmp_path / "absent"))
+def test_configured_but_bad_weights_are_one_clear_error(monkeypatch, vit_dir, unloadable_weights):
+    bad = unloadable_weights(vit_dir / "config.json", "grounding-dino")
+    monkeypatch.setenv(labeler.ENV_VAR, str(bad.absent))
     with pytest.raises(ProbeplanError, match="ViT weights directory .* does not exist"):
         labeler.object_label(IMG, "black_1D_line")
-    (tmp_path / "empty").mkdir()
+    with pytest.raises(ProbeplanError, match="ViT weights path .* is not a directory"):
+        labeler.load_labeller(bad.file)
     with pytest.raises(ProbeplanError, match=r"holds no ViT model \(no config.json\)"):
-        labeler.load_labeller(tmp_path / "empty")
-    gdino = tmp_path / "gdino"
-    gdino.mkdir()
-    (gdino / "config.json").write_text(json.dumps({"model_type": "grounding-dino"}))
+        labeler.load_labeller(bad.empty)
     with pytest.raises(ProbeplanError, match="holds a 'grounding-dino' model, not ViT"):
-        labeler.load_labeller(gdino)
-    broken = tmp_path / "config-only"
-    broken.mkdir()
-    (broken / "config.json").write_text((vit_dir / "config.json").read_text())
+        labeler.load_labeller(bad.other)
     with pytest.raises(ProbeplanError, match="cannot load the ViT from") as e:
-        labeler.load_labeller(broken)
+        labeler.load_labeller(bad.config_only)
     assert "\n" not in str(e.value)
 
 

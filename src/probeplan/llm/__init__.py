@@ -12,7 +12,7 @@ from .planner import LLMPlanner, plan_steps, split_domain
 from .parsing import (
     ParseFailure, extract_python, markdown_tables, normalize_name, parse_goal_table, parse_object_list, parse_property,
 )
-from .script import assemble_script, plan_of, replace_action_class, without_plan
+from .script import assemble_script, plan_of, without_plan
 from .session import ScriptWriter
 from .spec import LLMSpec, chat_model_or_none, chat_models, create_chat_model, parse_llm_spec
 from .stages import (
@@ -29,6 +29,6 @@ __all__ = [
     "assemble_script", "chat_model_or_none", "chat_models", "create_chat_model", "extract_python",
     "generate_actions", "generate_predicates", "goal_state", "images_of", "initial_state", "load_cassette",
     "markdown_tables", "name_objects", "normalize_name", "parse_goal_table", "parse_llm_spec", "parse_object_list",
-    "parse_property", "plan_of", "plan_steps", "split_domain", "probe_property", "replace_action_class", "replan_actions", "replan_plan",
+    "parse_property", "plan_of", "plan_steps", "split_domain", "probe_property", "replan_actions", "replan_plan",
     "task_plan", "to_png", "without_plan",
 ]

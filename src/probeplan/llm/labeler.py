@@ -87,12 +87,6 @@ def load_labeller(weights: str | os.PathLike | None = None) -> VitLabeller | Non
     return VitLabeller(path) if path is not None else None
 
 
-def vit_model_dir(weights: str | os.PathLike | None = None) -> Path | None:
-    """The checked ViT weights directory when one is configured, else None."""
-    labeller = load_labeller(weights)
-    return labeller.path if labeller else None
-
-
 def object_label(image: ImageLike, name: str, weights: str | os.PathLike | None = None) -> tuple[str, str]:
     """(label, source): the ViT's top-1 class and ``"vit"``, or ``name`` and ``"name"`` with no ViT configured."""
     labeller = load_labeller(weights)

@@ -77,9 +77,8 @@ class OpenAIChat(ChatModel):
 
     def _retryable(self, exc: Exception) -> bool:
         o = self._openai
-        if isinstance(exc, (o.APITimeoutError, o.APIConnectionError, o.RateLimitError, o.InternalServerError)):
-            return True
-        return isinstance(exc, o.APIStatusError) and exc.status_code >= 500
+        # The SDK raises InternalServerError for every status >= 500.
+        return isinstance(exc, (o.APITimeoutError, o.APIConnectionError, o.RateLimitError, o.InternalServerError))
 
     def _delay(self, attempt: int, exc: Exception) -> float:
         delay = self.backoff_s * (2 ** attempt)

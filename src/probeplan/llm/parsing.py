@@ -372,6 +372,11 @@ def is_main_guard(node: ast.stmt) -> bool:
             and any(isinstance(s, ast.Constant) and s.value == "__main__" for s in sides))
 
 
+def main_block(tree: ast.Module) -> ast.If | None:
+    """The module's top-level ``if __name__ == "__main__":`` block, if it has one."""
+    return next((n for n in tree.body if is_main_guard(n)), None)
+
+
 def source_of(code: str, node: ast.AST) -> str:
     """The lines of ``code`` that ``node`` spans (comments inside kept)."""
     lines = code.splitlines()

@@ -25,7 +25,7 @@ from ..model import Plan, Primitive, ProbeplanError, Step
 from ..planning.base import Planner, PlanningProblem, PlanResult, planners
 from .chat import ChatModel
 from .conversation import DEFAULT_CORRECTIONS
-from .parsing import is_main_guard
+from .parsing import main_block
 from .script import INIT_HEADER, plan_of
 from .session import ScriptWriter
 from .spec import create_chat_model
@@ -58,7 +58,7 @@ def plan_steps(script: str) -> tuple[Plan, list[str]]:
             for kw in node.value.keywords:
                 if kw.arg == "name" and isinstance(kw.value, ast.Constant):
                     names[node.targets[0].id] = str(kw.value.value)
-    block = next((n for n in tree.body if is_main_guard(n)), None)
+    block = main_block(tree)
     steps, skipped = [], []
     calls = sorted((n for n in ast.walk(block) if isinstance(n, ast.Call)) if block else [],
                    key=lambda c: (c.lineno, c.col_offset))

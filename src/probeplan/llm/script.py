@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from typing import Sequence
 
 from ..model import Primitive, Property, SceneObject
-from .parsing import ParseFailure, is_main_guard, source_of
+from .parsing import ParseFailure, main_block, source_of
 
 INIT_HEADER = "# Object Initial State"
 BASE_FIELDS = ("index", "name", "color", "shape", "object_type", "in_bin")
@@ -187,8 +187,7 @@ def check_instantiations(code: str, objects: Sequence[SceneObject], schema: Obje
 def check_plan_block(code: str) -> str:
     """The task planner's answer: the ``if __name__ == "__main__":`` block (taken out of a whole script
     if the model wrote one), creating an Action and calling at least one of its primitives."""
-    tree = _parse(code, "plan")
-    block = next((n for n in tree.body if is_main_guard(n)), None)
+    block = main_block(_parse(code, "plan"))
     if block is None:
         raise ParseFailure('there is no block if __name__ == "__main__":')
     calls = [n for n in ast.walk(block) if isinstance(n, ast.Call)]
@@ -207,31 +206,16 @@ def assemble_script(object_src: str, action_src: str, init_src: str, plan_src: s
     return "\n\n\n".join(parts) + "\n"
 
 
-def _top_level(script: str) -> tuple[ast.Module, list[str]]:
-    return _parse(script, "script"), script.splitlines()
-
-
 def without_plan(script: str) -> str:
     """The script with its ``if __name__`` block removed."""
-    tree, lines = _top_level(script)
-    block = next((n for n in tree.body if is_main_guard(n)), None)
+    block = main_block(_parse(script, "script"))
     if block is None:
         return script
+    lines = script.splitlines()
     return "\n".join(lines[:block.lineno - 1] + lines[block.end_lineno:]).rstrip() + "\n"
 
 
 def plan_of(script: str) -> str:
     """The script's ``if __name__`` block, or an empty string."""
-    tree, _ = _top_level(script)
-    block = next((n for n in tree.body if is_main_guard(n)), None)
+    block = main_block(_parse(script, "script"))
     return source_of(script, block) if block is not None else ""
-
-
-def replace_action_class(script: str, action_src: str) -> str:
-    """The script with its class Action replaced by ``action_src``."""
-    tree, lines = _top_level(script)
-    cls = _class(tree, "Action")
-    if cls is None:
-        raise ParseFailure("the script has no class Action to replace")
-    start = (cls.decorator_list[0].lineno if cls.decorator_list else cls.lineno) - 1
-    return "\n".join(lines[:start] + action_src.rstrip().splitlines() + lines[cls.end_lineno:]) + "\n"
