@@ -20,3 +20,27 @@ def cli(monkeypatch, capsys):
         return exc.value.code or 0, captured.out, captured.err
 
     return run
+
+
+@pytest.fixture
+def unloadable_weights(tmp_path):
+    """Weights directories that must each fail with its own one-line error, for a loader's bad-input tests.
+
+    ``unloadable_weights(config, other_type)`` returns paths: ``absent`` (nothing there), ``file`` (a plain
+    file), ``empty`` (a directory without config.json), ``other`` (a config.json of model type
+    ``other_type``) and ``config_only`` (a copy of the real model's ``config`` but no weights or processor).
+    """
+    import json
+    from types import SimpleNamespace
+
+    def make(config, other_type: str) -> SimpleNamespace:
+        d = SimpleNamespace(absent=tmp_path / "absent", file=tmp_path / "file", empty=tmp_path / "empty",
+                            other=tmp_path / "other", config_only=tmp_path / "config-only")
+        d.file.write_text("x")
+        for directory in (d.empty, d.other, d.config_only):
+            directory.mkdir()
+        (d.other / "config.json").write_text(json.dumps({"model_type": other_type}))
+        (d.config_only / "config.json").write_text(config.read_text())
+        return d
+
+    return make

@@ -6,7 +6,9 @@ import re
 import pytest
 
 from probeplan.llm import templates
-from probeplan.llm.context import constraint_lines, object_predicate_lines, object_records, shape_definitions
+from probeplan.llm.context import (
+    constraint_lines, object_predicate_lines, object_records, property_definitions, shape_definitions,
+)
 from probeplan.llm.parsing import extract_python, parse_goal_table, parse_object_list, parse_property
 from probeplan.llm.script import (
     check_action_class, check_instantiations, check_object_classes, check_plan_block, object_schema,
@@ -62,10 +64,9 @@ def test_fields_come_from_the_model():
 
 def test_probe_prompt_carries_the_property_meanings():
     text = templates.render("probe.robot", name="red_3D_cuboid", action="push", action_ing="pushing",
-                            recovery="lifted the gripper", property_definitions="\n".join(
-                                f"- {p.value}: {m}" for p, m in PROPERTY_MEANINGS.items()),
+                            recovery="lifted the gripper", property_definitions=property_definitions(),
                             irreversibility="x", choices="'is_rigid'")
-    assert PROPERTY_MEANINGS[Property.PLASTIC] in text and "red_3D_cuboid" in text
+    assert all(f"- {p.value}: {m}" in text for p, m in PROPERTY_MEANINGS.items()) and "red_3D_cuboid" in text
 
 
 def _example(name: str) -> str:

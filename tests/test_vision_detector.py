@@ -253,42 +253,28 @@ def test_detector_registry():
 
 # -- bad weights ----------------------------------------------------------------------------------
 
-def test_bad_weights_are_one_clear_error(tmp_path, monkeypatch, tiny_dir):
+def test_bad_weights_are_one_clear_error(monkeypatch, tiny_dir, unloadable_weights):
     monkeypatch.delenv(gd.ENV_VAR, raising=False)
     with pytest.raises(ProbeplanError, match=r"--detector-weights DIR or set PROBEPLAN_GDINO"):
         gd.weights_dir(None)
+    bad = unloadable_weights(tiny_dir / "config.json", "vit")
     with pytest.raises(ProbeplanError, match="does not exist"):
-        gd.weights_dir(tmp_path / "absent")
-    (tmp_path / "file").write_text("x")
+        gd.weights_dir(bad.absent)
     with pytest.raises(ProbeplanError, match="is not a directory"):
-        gd.weights_dir(tmp_path / "file")
-    (tmp_path / "empty").mkdir()
+        gd.weights_dir(bad.file)
     with pytest.raises(ProbeplanError, match=r"holds no Grounding DINO model \(no config.json\)"):
-        gd.weights_dir(tmp_path / "empty")
-    other = tmp_path / "vit"
-    other.mkdir()
-    (other / "config.json").write_text(json.dumps({"model_type": "vit"}))
+        gd.weights_dir(bad.empty)
     with pytest.raises(ProbeplanError, match="holds a 'vit' model, not Grounding DINO"):
-        gd.weights_dir(other)
-    broken = tmp_path / "config-only"
-    broken.mkdir()
-    (broken / "config.json").write_text((tiny_dir / "config.json").read_text())
+        gd.weights_dir(bad.other)
     with pytest.raises(ProbeplanError, match="cannot load Grounding DINO from") as e:
-        gd.GroundingDino(broken)
+        gd.GroundingDino(bad.config_only)
     assert "\n" not in str(e.value)
 
 
-def test_cli_bad_weights_exit_nonzero_with_one_line(tmp_path, monkeypatch, capsys):
-    import sys
-
-    from probeplan.cli import main
-
-    monkeypatch.setattr(sys, "argv", ["probeplan", "detect", "--views", str(tmp_path), "--detector",
-                                      "grounding-dino", "--detector-weights", str(tmp_path / "nope")])
-    with pytest.raises(SystemExit) as exc:
-        main()
-    err = capsys.readouterr().err
-    assert exc.value.code == 2
+def test_cli_bad_weights_exit_nonzero_with_one_line(tmp_path, cli):
+    code, _, err = cli("detect", "--views", str(tmp_path), "--detector", "grounding-dino",
+                       "--detector-weights", str(tmp_path / "nope"))
+    assert code == 2
     assert err.strip().splitlines() == [f"probeplan: error: Grounding DINO weights directory {tmp_path / 'nope'} "
                                         "does not exist"]
 
@@ -308,23 +294,10 @@ def write_capture(directory, views, background) -> None:
     (directory / "scene.json").write_text(json.dumps({"cameras": cams, "table_height": views.table_height}))
 
 
-def run_cli(monkeypatch, capsys, *args: str) -> tuple[int, str, str]:
-    import sys
-
-    from probeplan.cli import main
-
-    monkeypatch.setattr(sys, "argv", ["probeplan", *args])
-    with pytest.raises(SystemExit) as exc:
-        main()
-    captured = capsys.readouterr()
-    return exc.value.code or 0, captured.out, captured.err
-
-
-def test_detect_command_json_contract(tmp_path, monkeypatch, capsys, scene, tiny_dir):
+def test_detect_command_json_contract(tmp_path, scene, tiny_dir, cli):
     views, background = scene
     write_capture(tmp_path / "cap", views, background)
-    code, out, _ = run_cli(monkeypatch, capsys, "detect", "--views", str(tmp_path / "cap"), "--out",
-                           str(tmp_path / "out"), "--json")
+    code, out, _ = cli("detect", "--views", str(tmp_path / "cap"), "--out", str(tmp_path / "out"), "--json")
     d = json.loads(out)
     expected = [o.name for o in perceive(views, background).objects]
     assert code == 0 and d["detector"] == "classical" and d["weights"] is None and d["boxes"] is None
@@ -332,21 +305,21 @@ def test_detect_command_json_contract(tmp_path, monkeypatch, capsys, scene, tiny
     assert set(d["images"]) == {"top", "side"} and (tmp_path / "out" / "annotated_top.png").is_file()
     assert json.loads((tmp_path / "out" / "detection.json").read_text())["objects"] == d["objects"]
 
-    code, out, _ = run_cli(monkeypatch, capsys, "detect", "--views", str(tmp_path / "cap"), "--detector",
-                           "grounding-dino", "--detector-weights", str(tiny_dir), "--box-threshold", "0.5",
-                           "--prompt-words", "object,toy", "--json")
+    code, out, _ = cli("detect", "--views", str(tmp_path / "cap"), "--detector", "grounding-dino",
+                       "--detector-weights", str(tiny_dir), "--box-threshold", "0.5", "--prompt-words", "object,toy",
+                       "--json")
     d = json.loads(out)
     assert code == 0 and d["detector"] == "grounding-dino" and d["weights"] == str(tiny_dir.resolve())
     assert set(d["boxes"]) == {"top", "side"}
     assert all(b["score"] > 0.5 for bs in d["boxes"].values() for b in bs)
 
 
-def test_detect_command_bad_input(tmp_path, monkeypatch, capsys, tiny_dir):
-    code, _, err = run_cli(monkeypatch, capsys, "detect", "--views", str(tmp_path))
+def test_detect_command_bad_input(tmp_path, tiny_dir, cli):
+    code, _, err = cli("detect", "--views", str(tmp_path))
     assert code == 2 and err.strip() == f"probeplan: error: {tmp_path} holds no scene.json (write one with: " \
                                         "probeplan scene --out DIR)"
-    code, _, err = run_cli(monkeypatch, capsys, "detect", "--views", str(tmp_path), "--detector", "grounding-dino",
-                           "--detector-weights", str(tiny_dir), "--box-threshold", "1.5")
+    code, _, err = cli("detect", "--views", str(tmp_path), "--detector", "grounding-dino",
+                       "--detector-weights", str(tiny_dir), "--box-threshold", "1.5")
     assert code == 2 and err.strip() == "probeplan: error: box threshold must be in [0, 1), got 1.5"
-    code, _, err = run_cli(monkeypatch, capsys, "detect", "--views", str(tmp_path), "--detector-weights", str(tiny_dir))
+    code, _, err = cli("detect", "--views", str(tmp_path), "--detector-weights", str(tiny_dir))
     assert code == 2 and err.strip() == "probeplan: error: the classical detector takes no options (given: weights)"
