@@ -7,7 +7,6 @@ import sys
 from pathlib import Path
 from typing import Any, Callable
 
-import numpy as np
 from rich.console import Console
 
 console = Console(stderr=True)
@@ -16,12 +15,15 @@ console = Console(stderr=True)
 def _default(o: Any) -> Any:
     if isinstance(o, Path):
         return str(o)
-    if isinstance(o, (np.integer,)):
-        return int(o)
-    if isinstance(o, (np.floating,)):
-        return float(o)
-    if isinstance(o, np.ndarray):
-        return o.tolist()
+    # A numpy value can only exist once numpy is imported; looking it up here keeps numpy out of start-up.
+    np = sys.modules.get("numpy")
+    if np is not None:
+        if isinstance(o, np.integer):
+            return int(o)
+        if isinstance(o, np.floating):
+            return float(o)
+        if isinstance(o, np.ndarray):
+            return o.tolist()
     if isinstance(o, (set, frozenset)):
         return sorted(o)
     if hasattr(o, "value"):

@@ -1,0 +1,5 @@
+"""``python -m probeplan.cli``: the same as the ``probeplan`` command."""
+
+from . import main
+
+main()
