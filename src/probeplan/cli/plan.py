@@ -101,8 +101,7 @@ def _plan_with_model(task: Task, planner: str, domain: str, llm: str, max_replan
 
     from ..llm.spec import chat_model_or_none
     from ..model import optimal_plan_length
-    from ..run.pipeline import save_plan
-    from ..run.planning import plan_with_replanning
+    from ..run.planning import plan_with_replanning, save_plan
 
     chat = chat_model_or_none(llm)
     if chat is None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..model import ProbeplanError
@@ -37,7 +37,6 @@ class RunOptions:
     detector: str = "classical"          # perception's detector: classical segmentation, or grounding-dino
     detector_weights: Path | None = None # local Grounding DINO weights ($PROBEPLAN_GDINO when None)
     vit_weights: Path | None = None      # local ViT weights for --probing image+name ($PROBEPLAN_VIT when None)
-    extra: dict = field(default_factory=dict)
 
     def model_stages(self) -> list[str]:
         """The stage flags that ask for a language model, as the user would type them."""

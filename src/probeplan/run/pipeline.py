@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import time
+from functools import partial
 from pathlib import Path
 from typing import Callable
 
@@ -21,13 +22,11 @@ from ..reasoner.perception.detectors import resolve_detector
 from ..reasoner.probing import probers
 from ..reasoner.reasoner import PropertyReasoner, Reasoning, save_png
 from .options import RunOptions
-from .planning import PlanningOutcome, plan_with_replanning
+from .planning import PlanningOutcome, plan_with_replanning, save_plan
 from .progress import Progress
 
 #: The run JSON's format name.
 RUN_FORMAT = "probeplan-run/1"
-
-LLM_PROBERS = ("image", "image+name", "robot", "robot+tree")
 
 
 def load_scene(options: RunOptions) -> tuple[LabScene, str]:
@@ -39,10 +38,6 @@ def load_scene(options: RunOptions) -> tuple[LabScene, str]:
     return scene_from_file(options.scene), str(options.scene)
 
 
-def _offline_usage() -> dict:
-    return {"backend": "offline", "calls": 0, "tokens_in": 0, "tokens_out": 0, "corrections": 0, "by_stage": {}}
-
-
 def run(options: RunOptions, progress: Progress | None = None,
         lab_factory: Callable[[], Lab] | None = None) -> dict:
     """Carry out one run and write its files; returns the run JSON (also written to ``out/run.json``).
@@ -51,6 +46,7 @@ def run(options: RunOptions, progress: Progress | None = None,
     """
     from ..lab import labs
     from ..llm.spec import chat_model_or_none
+    from ..llm.usage import UsageLedger
 
     started = time.perf_counter()
     progress = progress or Progress()
@@ -66,8 +62,9 @@ def run(options: RunOptions, progress: Progress | None = None,
     chat = chat_model_or_none(options.llm) if options.model_stages() else None
     try:
         namer = namers.create(options.naming, **({"model": chat} if options.naming == "llm" else {}))
-        make_prober = (lambda: probers.create(options.probing, model=chat, vit_weights=options.vit_weights)) \
-            if options.probing in LLM_PROBERS else (lambda: probers.create(options.probing))
+        # a factory: the prober (and any model weights it loads) is made only when an object needs probing
+        prober_options = {"model": chat, "vit_weights": options.vit_weights} if options.probing != "measured" else {}
+        make_prober = partial(probers.create, options.probing, **prober_options)
         detector = resolve_detector(options.detector, weights=options.detector_weights)
         if options.probing not in probers.names():
             raise ProbeplanError(f"--probing {options.probing}: no such prober is installed "
@@ -96,7 +93,7 @@ def run(options: RunOptions, progress: Progress | None = None,
                                            max_replans=options.max_replans, timeout=options.timeout)
         timings.update(outcome.timings)
         plan_files = save_plan(outcome, out / "plan")
-        usage = chat.usage_report() if chat is not None else _offline_usage()
+        usage = chat.usage_report() if chat is not None else {"backend": "offline", **UsageLedger().to_dict()}
     finally:
         if chat is not None:
             chat.close()
@@ -136,24 +133,6 @@ def _save_views(reasoning: Reasoning, out: Path) -> dict[str, str]:
     for view, img in p.annotated("bb+graph", labels="name").items():
         files[f"annotated_{view}"] = str(save_png(d / f"{view}_annotated.png", img))
     return files
-
-
-def save_plan(outcome: PlanningOutcome, d: Path) -> dict[str, str]:
-    """Write the final script, the plan, the goal, the domain, every round's script and the PDDL under ``d``."""
-    d.mkdir(parents=True, exist_ok=True)
-    final = outcome.final
-    files = {"script": d / "plan.py", "plan": d / "plan.txt", "goal": d / "goal.md", "domain_python": d / "domain.py"}
-    files["script"].write_text(final.result.script)
-    files["plan"].write_text("".join(f"{s}\n" for s in final.result.steps))
-    files["goal"].write_text(outcome.problem.instance.goal.to_markdown())
-    files["domain_python"].write_text(outcome.problem.domain_python)
-    for r in outcome.loop.rounds:       # every round's script, so a replanning can be followed
-        files[f"round_{r.number}"] = d / f"round_{r.number}.py"
-        files[f"round_{r.number}"].write_text(r.result.script)
-    for key, text in outcome.pddl.items():
-        files[f"{key}_pddl"] = d / f"{key}.pddl"
-        files[f"{key}_pddl"].write_text(text)
-    return {k: str(v) for k, v in files.items()}
 
 
 def _result(options: RunOptions, scene: LabScene, scene_source: str, kb_path: str, reasoning: Reasoning,

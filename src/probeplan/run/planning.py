@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from ..domain import build_problem, compile_domain, pddl_texts, render_domain
 from ..instance import describe_instance
@@ -127,3 +128,21 @@ def plan_with_replanning(task: Task, *, planner: str, domain: str, chat, max_rep
 def _pddl_text(problem: PlanningProblem) -> dict[str, str]:
     domain_text, problem_text = pddl_texts(build_problem(problem.domain, problem.instance))
     return {"domain": domain_text, "problem": problem_text}
+
+
+def save_plan(outcome: PlanningOutcome, d: Path) -> dict[str, str]:
+    """Write the final script, the plan, the goal, the domain, every round's script and the PDDL under ``d``."""
+    d.mkdir(parents=True, exist_ok=True)
+    final = outcome.final
+    files = {"script": d / "plan.py", "plan": d / "plan.txt", "goal": d / "goal.md", "domain_python": d / "domain.py"}
+    files["script"].write_text(final.result.script)
+    files["plan"].write_text("".join(f"{s}\n" for s in final.result.steps))
+    files["goal"].write_text(outcome.problem.instance.goal.to_markdown())
+    files["domain_python"].write_text(outcome.problem.domain_python)
+    for r in outcome.loop.rounds:       # every round's script, so a replanning can be followed
+        files[f"round_{r.number}"] = d / f"round_{r.number}.py"
+        files[f"round_{r.number}"].write_text(r.result.script)
+    for key, text in outcome.pddl.items():
+        files[f"{key}_pddl"] = d / f"{key}.pddl"
+        files[f"{key}_pddl"].write_text(text)
+    return {k: str(v) for k, v in files.items()}
