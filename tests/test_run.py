@@ -11,9 +11,6 @@ from pathlib import Path
 
 import pytest
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
-from probeplan.cli import main
 from probeplan.model import ELASTIC_PROPERTY, ObjectName, Property
 
 CASSETTES = Path(__file__).parent / "fixtures" / "cassettes"
@@ -27,20 +24,6 @@ LLM_STAGES = ["--naming", "llm", "--probing", "robot", "--domain", "llm", "--pla
 def probeplan(*args: str, quiet: bool = True) -> subprocess.CompletedProcess:
     return subprocess.run([str(EXE), *args, *(["--quiet"] if quiet and args[:1] == ("run",) else [])],
                           capture_output=True, text=True, env=dict(os.environ, MUJOCO_GL="egl"), timeout=300)
-
-
-def in_process(capsys, *args: str) -> tuple[int, str, str]:
-    """``probeplan ARGS`` in this process (imports already paid for): exit code, stdout, stderr."""
-    argv, sys.argv = sys.argv, ["probeplan", *args]
-    try:
-        main()
-        code = 0
-    except SystemExit as e:
-        code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
-    finally:
-        sys.argv = argv
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def run_json(*args: str, quiet: bool = True) -> dict:
@@ -141,10 +124,10 @@ def test_a_cassette_whose_first_plan_breaks_a_rule_is_repaired_with_one_replan(r
     (["--naming", "llm", "--domain", "llm"], "fast-downward on the model's domain", 7),
     (["--naming", "llm", "--planner", "llm"], "llm", 4),                  # offline domain, the model's plan
 ])
-def test_hybrids(replayed, work, capsys, stages, planner, calls):
-    code, out, err = in_process(capsys, "run", "--instance", "15", *stages, "--llm",
-                                f"replay:{CASSETTES / 'instance15.json'}", "--kb", str(work / "llm.sqlite"),
-                                "--out", str(work / "hybrid"), "--json", "--quiet")
+def test_hybrids(replayed, work, cli, stages, planner, calls):
+    code, out, err = cli("run", "--instance", "15", *stages, "--llm",
+                         f"replay:{CASSETTES / 'instance15.json'}", "--kb", str(work / "llm.sqlite"),
+                         "--out", str(work / "hybrid"), "--json", "--quiet")
     assert code == 0, err
     data = json.loads(out)
     assert data["success"] and data["planner"] == planner and data["llm_calls"] == calls
@@ -181,8 +164,8 @@ def test_the_html_report_is_self_contained_and_shows_every_stage(offline, work):
     (["--instance", "15", "--llm", "gpt-4o"], "unknown --llm value"),
     (["--instance", "15", "--naming", "llm", "--llm", "replay:/nonexistent.json"], "nonexistent.json"),
 ])
-def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, message):
-    code, out, err = in_process(capsys, "run", *args, "--out", str(tmp_path / "out"), "--kb", str(tmp_path / "kb.sqlite"))
+def test_bad_input_is_one_line_and_exit_2(tmp_path, cli, args, message):
+    code, out, err = cli("run", *args, "--out", str(tmp_path / "out"), "--kb", str(tmp_path / "kb.sqlite"))
     lines = [line for line in err.splitlines() if line.strip()]
     assert code == 2 and len(lines) == 1, err
     assert lines[0].startswith("probeplan: error: ") and message in lines[0], lines[0]
@@ -196,20 +179,20 @@ def test_bad_input_from_the_installed_command_has_no_traceback(tmp_path):
     assert "--domain llm needs a language model, but --llm is offline" in lines[0]
 
 
-def test_a_replay_cassette_that_runs_out_names_the_stage(tmp_path, capsys):
+def test_a_replay_cassette_that_runs_out_names_the_stage(tmp_path, cli):
     short = {"format": "probeplan-cassette/1", "responses": {"name_objects": ["a scene"]}}
     (tmp_path / "short.json").write_text(json.dumps(short))
-    code, out, err = in_process(capsys, "run", "--instance", "15", "--naming", "llm", "--llm",
-                                f"replay:{tmp_path / 'short.json'}", "--out", str(tmp_path / "out"),
-                                "--kb", str(tmp_path / "kb.sqlite"), "--quiet")
+    code, out, err = cli("run", "--instance", "15", "--naming", "llm", "--llm",
+                         f"replay:{tmp_path / 'short.json'}", "--out", str(tmp_path / "out"),
+                         "--kb", str(tmp_path / "kb.sqlite"), "--quiet")
     lines = [line for line in err.splitlines() if line.strip()]
     assert code == 2 and len(lines) == 1 and "name_objects" in lines[0], err
 
 
-def test_a_scene_file_with_a_repeated_object(tmp_path, capsys):
+def test_a_scene_file_with_a_repeated_object(tmp_path, cli):
     (tmp_path / "scene.yaml").write_text("name: two_blocks\nobjects: [paper_02, paper_02]\n")
-    code, out, err = in_process(capsys, "run", "--scene", str(tmp_path / "scene.yaml"), "--seed", "1",
-                                "--kb", str(tmp_path / "kb.sqlite"), "--out", str(tmp_path / "out"), "--json", "--quiet")
+    code, out, err = cli("run", "--scene", str(tmp_path / "scene.yaml"), "--seed", "1",
+                         "--kb", str(tmp_path / "kb.sqlite"), "--out", str(tmp_path / "out"), "--json", "--quiet")
     assert code == 0, err
     data = json.loads(out)
     assert [o["name"] for o in data["objects"]] == ["white_3D_cuboid", "white_3D_cuboid_2"]

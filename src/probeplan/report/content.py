@@ -293,7 +293,7 @@ def _pipe_table(text: str) -> Table | None:
     lines = [l.strip() for l in text.splitlines() if l.strip().startswith("|")]
     rows = [[c.strip() for c in l.strip("|").split("|")] for l in lines]
     rows = [r for r in rows if not all(set(c) <= set("-: ") for c in r)]
-    return Table(rows[0], rows[1:]) if len(rows) >= 1 else None
+    return Table(rows[0], rows[1:]) if rows else None
 
 
 def _domain(run: dict) -> list[Block]:
@@ -310,9 +310,10 @@ def _domain(run: dict) -> list[Block]:
     if f.get("domain_pddl"):
         blocks += [Details("the same domain and problem as PDDL", [Code(_read(f.get("domain_pddl")), "lisp"),
                                                                    Code(_read(f.get("problem_pddl")), "lisp")])]
-    table = _pipe_table(_read(f.get("goal")))
+    goal = _read(f.get("goal"))
+    table = _pipe_table(goal)
     blocks += [Para("The goal the plan must reach (– means: not required):")]
-    blocks += [table] if table else [Code(_read(f.get("goal")))]
+    blocks += [table] if table else [Code(goal)]
     script = _read(f.get("script"))
     init = script.split("# Object Initial State", 1)[1].split('if __name__', 1)[0] if "# Object Initial State" in script else ""
     if init.strip():

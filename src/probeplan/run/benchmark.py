@@ -56,7 +56,8 @@ def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0)
             stages[kind].append(data["timings"])
             sources[kind].append(",".join(sorted({o["source"] for o in data["objects"]})))
     result = {"instance": instance, "seed": seed, "repeats": repeats,
-              "command": f"probeplan bench run --instance {instance} --repeats {repeats} --out {out}",
+              "command": f"probeplan bench run --instance {instance} --repeats {repeats}"
+                         + (f" --seed {seed}" if seed else "") + f" --out {out}",
               "machine": {"python": platform.python_version(), "cpus": os.cpu_count(),
                           "platform": platform.platform()},
               "runs": {}}
