@@ -56,13 +56,16 @@ class CameraModel:
 
     def pixel_to_plane(self, u: float, v: float, z: float) -> np.ndarray:
         """The world point at height ``z`` seen at pixel (u, v)."""
+        return self.pixels_to_plane([[u, v]], z)[0]
+
+    def pixels_to_plane(self, uv: np.ndarray, z: float) -> np.ndarray:
+        """The world points (N × 3) at height ``z`` seen at pixels ``uv`` (N × 2)."""
+        uv = np.atleast_2d(np.asarray(uv, float))
         T = np.asarray(self.world_to_camera)
         R, t = T[:3, :3], T[:3, 3]
-        ray_cam = np.linalg.solve(np.asarray(self.K), np.array([u, v, 1.0]))
+        rays = np.linalg.solve(np.asarray(self.K), np.column_stack([uv, np.ones(len(uv))]).T).T @ R
         origin = -R.T @ t
-        ray = R.T @ ray_cam
-        s = (z - origin[2]) / ray[2]
-        return origin + s * ray
+        return origin + rays * ((z - origin[2]) / rays[:, 2:3])
 
 
 @dataclass

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -74,7 +74,6 @@ class Plan:
     segments: list[Segment]
     acting: str                                   # the end effector whose sensing is reported
     deform_travel: float                          # length of the commanded deforming motion, m
-    grasp_points: dict[str, np.ndarray] = field(default_factory=dict)
     force_limit: float | None = None              # N: the deforming motion stops where the acting arm feels this
 
 
@@ -199,13 +198,7 @@ class Station:
         if stats[k, cv2.CC_STAT_AREA] < 50:
             return None
         vs, us = np.nonzero(labels == k)
-        cam = self.cameras["top"]
-        z = self.table_h + self.target.height / 2
-        T = np.asarray(cam.world_to_camera)
-        R, tr = T[:3, :3], T[:3, 3]
-        rays = np.linalg.solve(np.asarray(cam.K), np.vstack([us + 0.5, vs + 0.5, np.ones(len(us))])).T @ R
-        origin = -R.T @ tr
-        pts = origin + rays * ((z - origin[2]) / rays[:, 2:3])
+        pts = self.cameras["top"].pixels_to_plane(np.column_stack([us + 0.5, vs + 0.5]), self.table_h + self.target.height / 2)
         centre = (pts[:, :2].min(axis=0) + pts[:, :2].max(axis=0)) / 2
         # an estimate far from where the object was put down is a bad picture, not the object
         return centre if np.linalg.norm(centre) < 0.05 else None
@@ -299,17 +292,17 @@ class Station:
             Segment("recover", act["recover"], recover),
             Segment("release", act["release"], release, on_start=self._release),
             Segment("settle_after", act["final_settle"], still(homes)),
-        ], acting=acting, deform_travel=travel, grasp_points=self.grasp_points, force_limit=force_limit)
+        ], acting=acting, deform_travel=travel, force_limit=force_limit)
 
     # ------------------------------------------------------------------ grasping
 
     def _grasp(self) -> None:
         import mujoco
 
-        m, d = self.model, self.data
         if self.flex:
             self._grasp_flex()
             return
+        m, d = self.model, self.data
         for ee, eq in self._weld.items():
             if ee not in self.grasp_bodies:
                 continue                             # nothing of the object within this gripper's reach
@@ -373,10 +366,11 @@ class Station:
                 problem = f"the object left the station (at {root[0]:.2f}, {root[1]:.2f}, {root[2]:.2f})"
             elif d.ncon:
                 con = d.contact[: d.ncon]
-                mine = self._is_obj_geom[con.geom1] | self._is_obj_geom[con.geom2]
                 if self.flex:
                     # a flex has no geoms: its contacts carry geom id -1 on its side and name the flex instead
                     mine = np.any(con.flex >= 0, axis=1)
+                else:
+                    mine = self._is_obj_geom[con.geom1] | self._is_obj_geom[con.geom2]
                 if np.any(mine):
                     depth = float(-np.min(con.dist[mine]))
                     if depth > lim["max_penetration"]:
