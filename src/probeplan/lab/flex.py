@@ -41,13 +41,6 @@ def _settings() -> dict[str, Any]:
     return yaml.safe_load(resources.files("probeplan.lab").joinpath("flex.yaml").read_text())
 
 
-def flex_settings() -> dict[str, Any]:
-    """The flex resolution and numerical settings (``flex.yaml``), as a fresh copy."""
-    import copy
-
-    return copy.deepcopy(_settings())
-
-
 @dataclass
 class FlexModel:
     """One flexcomp: where its points are, how it is meshed, and its material numbers.
@@ -77,7 +70,6 @@ class FlexModel:
     condim: int = 3
     flatskin: bool = False
     extents: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    self_collide: bool = False                 # for symmetry with the chain model's field
 
     def body_names(self, prefix: str) -> list[str]:
         """Names of the bodies flexcomp creates (one per vertex, or one per lattice node), in index order."""

@@ -21,7 +21,7 @@ past the threshold the spring's rest position moves, so the change stays.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -66,9 +66,7 @@ class ObjectModel:
 
     bodies: list[BodyPart]
     self_collide: bool
-    axis: str = ""                            # "x" for rods and sheets (pieces along x), "z" for solids
     extents: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    notes: dict[str, float] = field(default_factory=dict)
 
 
 # --------------------------------------------------------------------------- convex helpers
@@ -228,8 +226,7 @@ def _rod(spec: ObjectSpec, n: int) -> ObjectModel:
         geom = GeomPart("capsule", (r,), fromto=(lo, 0, 0, hi, 0, 0), volume=math.pi * r * r * seg)
         joint = None if i == 0 else _spring(mat, k, theta_y, "hinge", (0, 0, 1), (a - xc, 0, 0))
         bodies.append(BodyPart((xc, 0, r), [geom], mat.mass / n, joint))
-    return ObjectModel(bodies, self_collide=True, axis="x", extents=g.extents(),
-                       notes={"stiffness": k, "yield": theta_y, "piece": seg})
+    return ObjectModel(bodies, self_collide=True, extents=g.extents())
 
 
 def _sheet(spec: ObjectSpec, n: int) -> ObjectModel:
@@ -239,7 +236,7 @@ def _sheet(spec: ObjectSpec, n: int) -> ObjectModel:
     t, seg = g.thickness, (x1 - x0) / n
     theta_y = 2 * mat.yield_strain * seg / t
     total_area = polygon_area(hull2d(outline))
-    bodies, ks = [], []
+    bodies = []
     for i in range(n):
         a, b = x0 + i * seg, x0 + (i + 1) * seg
         xc = (a + b) / 2
@@ -255,12 +252,10 @@ def _sheet(spec: ObjectSpec, n: int) -> ObjectModel:
         joint = None
         if i > 0:
             k = mat.young_modulus * _width_at(outline, a) * t ** 3 / 12 / seg
-            ks.append(k)
             joint = _spring(mat, k, theta_y, "hinge", (0, 1, 0), (a - xc, 0, 0))
         bodies.append(BodyPart((xc, 0, t / 2), [geom] + ([extra] if extra else []),
                                mat.mass * geom.volume / (total_area * t), joint))
-    return ObjectModel(bodies, self_collide=True, axis="x", extents=g.extents(),
-                       notes={"stiffness": max(ks), "yield": theta_y, "piece": seg})
+    return ObjectModel(bodies, self_collide=True, extents=g.extents())
 
 
 def _solid(spec: ObjectSpec, n: int) -> ObjectModel:
@@ -268,7 +263,7 @@ def _solid(spec: ObjectSpec, n: int) -> ObjectModel:
     H = g.extents()[2]
     h = H / n
     pts = solid_points(g)
-    vols, geoms, ks = [], [], []
+    vols, geoms = [], []
     for j in range(n):
         z0, z1 = j * h, (j + 1) * h
         # Each layer is a hair narrower than the one below, so layers pressed into each other do not z-fight.
@@ -290,12 +285,10 @@ def _solid(spec: ObjectSpec, n: int) -> ObjectModel:
         if j > 0:
             area = section_area(pts, j * h)
             k = mat.young_modulus * area / h
-            ks.append(k)
             # A layer may sink into the one below by most of its height, never through it.
             joint = _spring(mat, k, mat.yield_strain * h, "slide", (0, 0, 1), (0, 0, 0), rng=(-0.9 * h, 0.5 * h))
         bodies.append(BodyPart((0, 0, (j + 0.5) * h), [geom], mat.mass * geom.volume / total, joint))
-    return ObjectModel(bodies, self_collide=False, axis="z", extents=g.extents(),
-                       notes={"stiffness": min(ks), "yield": mat.yield_strain * h, "piece": h})
+    return ObjectModel(bodies, self_collide=False, extents=g.extents())
 
 
 def deformable_model(spec: ObjectSpec, rod_segments: int, sheet_strips: int, solid_layers: int) -> ObjectModel:

@@ -224,17 +224,16 @@ class Placed:
     yaw: float
 
 
-def scene_xml(cfg: dict, placed: list[Placed], cams: dict[str, CameraPose], lights: list[LightPose]) -> tuple[str, list[list[str]]]:
+def scene_xml(cfg: dict, placed: list[Placed], cams: dict[str, CameraPose], lights: list[LightPose]) -> str:
     """The table with the bin and the objects at rest (static bodies: nothing moves in a scene capture)."""
     x = Xml()
     t = cfg["table"]
     _environment(x, t, cams, lights, t["rgba"], t["friction"])
     _bin(x, cfg["bin"], t["height"])
-    names = []
     for i, p in enumerate(placed):
-        names.append(add_object(x, p.spec, p.model, f"obj{i}", (p.position[0], p.position[1], t["height"]), p.yaw, free=False))
+        add_object(x, p.spec, p.model, f"obj{i}", (p.position[0], p.position[1], t["height"]), p.yaw, free=False)
     img = cfg["image"]
-    return _assemble("scene", x, img["width"], img["height"], cfg["simulation"]["timestep"], cfg["ambient"]), names
+    return _assemble("scene", x, img["width"], img["height"], cfg["simulation"]["timestep"], cfg["ambient"])
 
 
 # --------------------------------------------------------------------------- the probing station

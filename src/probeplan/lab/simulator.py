@@ -88,9 +88,7 @@ class MujocoLab(Lab):
         poses = lay_out(self.specs, cfg, rng_for(seed, "layout"), self._cameras)
         placed = [Placed(s, rigid_model(s), pos, yaw) for s, (pos, yaw) in zip(self.specs, poses)]
         self.laid = [LaidObject(s.name, pos, yaw, s.geometry.extents()) for s, (pos, yaw) in zip(self.specs, poses)]
-        xml, _ = scene_xml(cfg, placed, cams, lights)
-        self._xml = xml
-        self._model = compile_model(xml, f"scene {scene.name!r}")
+        self._model = compile_model(scene_xml(cfg, placed, cams, lights), f"scene {scene.name!r}")
         self._data = mujoco.MjData(self._model)
         mujoco.mj_forward(self._model, self._data)
         self._renderer = ModelRenderer(self._model, img["width"], img["height"])
@@ -160,7 +158,7 @@ def probe_spec(spec: ObjectSpec, action: ProbeAction, seed: int = 0, world: dict
 
 def scene_from_file(path: Path | str) -> LabScene:
     """A scene file: YAML with ``objects`` (spec names or paths, relative to the file), optional ``name`` and ``instruction``."""
-    from .spec import read_yaml
+    from .spec import is_spec_path, read_yaml
 
     path = Path(path)
     data = read_yaml(path, "scene file")
@@ -174,7 +172,7 @@ def scene_from_file(path: Path | str) -> LabScene:
     refs = []
     for ref in data["objects"]:
         ref = str(ref)
-        if ref.endswith((".yaml", ".yml")) or "/" in ref:
+        if is_spec_path(ref):
             p = Path(ref)
             ref = str(p if p.is_absolute() else (path.parent / p))
         refs.append(ref)

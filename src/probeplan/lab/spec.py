@@ -98,16 +98,6 @@ class Geometry:
         xs, ys, zs = zip(*self.vertices)
         return (max(xs) - min(xs), max(ys) - min(ys), max(zs) - min(zs))
 
-    @property
-    def footprint_radius(self) -> float:
-        """Radius of the smallest circle about the centre that holds the footprint, for non-overlapping layout."""
-        ex, ey, _ = self.extents()
-        if self.shape in ("disc", "cylinder", "cone", "sphere"):
-            return ex / 2
-        if self.shape == "polyhedron":
-            return max(math.hypot(x, y) for x, y, _ in self.centred_vertices())
-        return math.hypot(ex, ey) / 2
-
     def centred_vertices(self) -> tuple[tuple[float, float, float], ...]:
         """Polyhedron vertices shifted so the footprint is centred on the origin and the bottom is at z = 0."""
         xs, ys, zs = zip(*self.vertices)
@@ -337,17 +327,18 @@ def _library_spec(name: str) -> ObjectSpec:
     return load_spec_file(library_dir() / f"{name}.yaml")
 
 
-def resolve_spec(ref: str, base_dir: Path | None = None) -> ObjectSpec:
+def is_spec_path(ref: str) -> bool:
+    """Whether an object reference names a spec file rather than a library or paper object name."""
+    return ref.endswith((".yaml", ".yml")) or "/" in ref
+
+
+def resolve_spec(ref: str) -> ObjectSpec:
     """A spec by library name (``paper_05``), by unambiguous paper object name (``black_1D_line``) or by path."""
     ref = str(ref).strip()
     if ref in library_names():
         return _library_spec(ref)
-    looks_like_path = ref.endswith((".yaml", ".yml")) or "/" in ref
-    if looks_like_path:
-        p = Path(ref)
-        if not p.is_absolute() and base_dir is not None:
-            p = base_dir / p
-        return load_spec_file(p)
+    if is_spec_path(ref):
+        return load_spec_file(ref)
     from ..dataset import lookalikes, paper_objects
 
     matches = sorted({o.spec for o in paper_objects() + lookalikes() if o.name == ref})

@@ -15,11 +15,6 @@ import yaml
 from .base import CameraModel
 
 
-@lru_cache
-def _world_text() -> str:
-    return resources.files("probeplan.lab").joinpath("world.yaml").read_text()
-
-
 def world_config() -> dict[str, Any]:
     """A fresh copy of the lab settings (callers may change their copy)."""
     return copy.deepcopy(_cached_world())
@@ -27,7 +22,7 @@ def world_config() -> dict[str, Any]:
 
 @lru_cache
 def _cached_world() -> dict[str, Any]:
-    return yaml.safe_load(_world_text())
+    return yaml.safe_load(resources.files("probeplan.lab").joinpath("world.yaml").read_text())
 
 
 def rng_for(seed: int, stream: str) -> np.random.Generator:
