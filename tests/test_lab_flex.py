@@ -18,11 +18,12 @@ import yaml
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from test_lab_probe import _run, change_in_action_view, gripper_pixels, object_pixels, shape_change
+from test_lab_probe import (_run, assert_gives_way, change_in_action_view, gripper_pixels, measured, object_pixels,
+                            shape_change, station)
 
 from probeplan.lab import LabScene, ProbeTarget, labs
 from probeplan.lab.flex import FlexModel, disc_mesh, flex_model, grid_points, revolved_surface
-from probeplan.lab.probing import Station, run_probe, summarize
+from probeplan.lab.probing import run_probe, summarize
 from probeplan.lab.simulator import probe_spec
 from probeplan.lab.spec import library_dir, library_names, load_spec_file, parse_spec, resolve_spec
 from probeplan.lab.world import world_config
@@ -42,12 +43,6 @@ def spec_of(name: str):
 def probed(name: str, seed: int):
     spec = spec_of(name)
     return probe_spec(spec, ProbeAction.for_dimension(spec.dimension), seed=seed)
-
-
-def _station(spec, action, target=None, seed=0):
-    ex, ey, ez = spec.geometry.extents()
-    target = target or ProbeTarget((0, 0), (ex, ey), ez, spec.dimension, "my_flex")
-    return Station(spec, target, action, world_config(), seed, "my_flex")
 
 
 # --------------------------------------------------------------------------- the examples
@@ -70,22 +65,13 @@ def test_flex_example_shows_its_class_signature_on_every_seed(name):
     for seed in SEEDS:
         rec = probed(name, seed)
         assert rec.action is ProbeAction.for_dimension(dim)
-        s = summarize(rec)
-        during = change_in_action_view(rec, dim, "during")
-        after = change_in_action_view(rec, dim, "after")
-        where = f"{name} seed {seed}: sensing {s}, change during {during:.2f}, after {after:.2f}"
-        # the object gives way: the arm gets most of the way, and the shape clearly changes while held
-        assert s["travel_ratio"] > 0.6, where
-        assert during > 0.13, where
+        s, during, after, where = measured(rec, dim, name, seed)
+        assert_gives_way(truth, s, during, after, where)
         if dim is Dimension.D2:
             assert s["grippers_closed"] == 2, where
             # folded in half, the sheet covers about half of its footprint in the top view
             area = [object_pixels(rec.images[p]["top"], rec.background["top"]).sum() for p in ("before", "during")]
             assert area[1] < 0.7 * area[0], where
-        if truth is Property.PLASTIC:
-            assert after > 0.15, where        # the change stays
-        else:
-            assert after < 0.08, where        # back to the original shape
 
 
 def test_yield_from_the_spec_is_what_keeps_the_change():
@@ -155,7 +141,7 @@ def test_the_compiled_flex_has_the_vertices_the_model_describes():
 
     for name, action in (("flex_paper", ProbeAction.FOLD), ("flex_felt_disc", ProbeAction.FOLD),
                          ("flex_clay_block", ProbeAction.PUSH)):
-        st = _station(spec_of(name), action, seed=3)
+        st = station(spec_of(name), action, seed=3, label="my_flex")
         fm, m, d = st.objm, st.model, st.data
         assert isinstance(fm, FlexModel) and m.nflex == 1
         # every body the grasp constraints name exists, one per vertex (shells) or lattice node (solids)
@@ -228,17 +214,17 @@ def test_flex_instability_is_reported_with_the_object_name():
     import mujoco
 
     spec = spec_of("flex_foam_block")
-    st = _station(spec, ProbeAction.PUSH)
+    st = station(spec, ProbeAction.PUSH, label="my_flex")
     st.data.qpos[3] = np.nan
     with pytest.raises(ProbeplanError, match="my_flex became unstable.*NaN"):
         st._check(0.1)
-    st = _station(spec, ProbeAction.PUSH)
+    st = station(spec, ProbeAction.PUSH, label="my_flex")
     st.data.qvel[:] = 0
     st.data.qvel[st.model.body_dofadr[st._obj_bodies[-1]]] = 50.0    # one lattice node of the flex flies off
     mujoco.mj_forward(st.model, st.data)
     with pytest.raises(ProbeplanError, match="my_flex became unstable.*m/s"):
         st._check(0.1)
-    st = _station(spec, ProbeAction.PUSH)
+    st = station(spec, ProbeAction.PUSH, label="my_flex")
     nodes = [st.model.body_jntadr[b] for b in st._obj_bodies]
     for j in nodes:                       # every node moved 0.8 m along x: the object left the station
         st.data.qpos[st.model.jnt_qposadr[j]] += 0.8

@@ -95,6 +95,25 @@ def change_in_action_view(rec, dim: Dimension, phase: str) -> float:
     return max(shape_change(rec, phase, "top"), shape_change(rec, phase, "side"))
 
 
+def measured(rec, dim: Dimension, name: str, seed: int) -> tuple[dict, float, float, str]:
+    """The probe's sensing summary, its shape change while held and after recovery, and a line naming them all."""
+    s = summarize(rec)
+    during = change_in_action_view(rec, dim, "during")
+    after = change_in_action_view(rec, dim, "after")
+    return s, during, after, f"{name} seed {seed}: sensing {s}, change during {during:.2f}, after {after:.2f}"
+
+
+def assert_gives_way(truth: Property, s: dict, during: float, after: float, where: str) -> None:
+    """The signature of a deformable object: the arm gets most of the way, the shape clearly changes while held,
+    and the change stays (plastic) or goes (elastic) after recovery."""
+    assert s["travel_ratio"] > 0.6, where
+    assert during > 0.13, where
+    if truth is Property.PLASTIC:
+        assert after > 0.15, where
+    else:
+        assert after < 0.08, where
+
+
 @lru_cache(maxsize=None)
 def probed(name: str, seed: int):
     spec = resolve_spec(name)
@@ -114,10 +133,7 @@ def test_object_shows_its_class_signature_on_every_seed(name):
     for seed in SEEDS:
         rec = probed(name, seed)
         assert rec.action is ProbeAction.for_dimension(dim)
-        s = summarize(rec)
-        during = change_in_action_view(rec, dim, "during")
-        after = change_in_action_view(rec, dim, "after")
-        where = f"{name} seed {seed}: sensing {s}, change during {during:.2f}, after {after:.2f}"
+        s, during, after, where = measured(rec, dim, name, seed)
         if truth is Property.RIGID:
             # the arm is stopped: it pushes up to its limit and gets almost nowhere; nothing changes shape
             assert s["travel_ratio"] < 0.3 and s["peak_force_n"] >= 0.95 * limit, where
@@ -127,15 +143,9 @@ def test_object_shows_its_class_signature_on_every_seed(name):
             else:
                 assert during < 0.05, where
         else:
-            # the object gives way: the arm gets most of the way, and the shape clearly changes while held
-            assert s["travel_ratio"] > 0.6, where
-            assert during > 0.13, where
+            assert_gives_way(truth, s, during, after, where)
             if dim is Dimension.D1:
                 assert bend_growth(rec, "during") > 0.15, where
-            if truth is Property.PLASTIC:
-                assert after > 0.15, where        # the change stays
-            else:
-                assert after < 0.08, where        # back to the original shape
 
 
 def test_lookalikes_differ_only_when_acted_on():
@@ -279,18 +289,19 @@ def test_a_push_stops_at_its_force_limit_on_a_stiff_object_only():
 # --------------------------------------------------------------------------- stability
 
 
-def _station(spec, action=ProbeAction.PUSH):
+def station(spec, action=ProbeAction.PUSH, seed: int = 0, label: str = "my_object") -> Station:
+    """A probing station for ``spec`` alone, with the target measured from the spec."""
     ex, ey, ez = spec.geometry.extents()
-    return Station(spec, ProbeTarget((0, 0), (ex, ey), ez, spec.dimension, "my_object"), action, world_config(), 0, "my_object")
+    return Station(spec, ProbeTarget((0, 0), (ex, ey), ez, spec.dimension, label), action, world_config(), seed, label)
 
 
 def test_instability_is_reported_with_the_object_name():
     spec = resolve_spec("paper_03")
-    st = _station(spec)
+    st = station(spec)
     st.data.qpos[2] = np.nan
     with pytest.raises(ProbeplanError, match="my_object became unstable.*NaN"):
         st._check(0.1)
-    st = _station(spec)
+    st = station(spec)
     st.data.qvel[:3] = [50.0, 0, 0]
     import mujoco
 
