@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from ..model import ObjectName, ProbeplanError
 from ..registry import Registry
-from .perception import DetectedObject, Perception
+from .perception import DetectedObject, Perception, parse_variant
 
 
 @dataclass
@@ -59,6 +59,7 @@ _OVERLAYS = {"none": frozenset(), "bb": frozenset({"boxes"}), "graph": frozenset
              "bb+graph": frozenset({"boxes", "graph"})}
 
 
+@namers.register("llm")
 class LLMNamer(Namer):
     """A language model names the objects from the annotated and the plain views.
 
@@ -69,9 +70,7 @@ class LLMNamer(Namer):
 
     name = "llm"
 
-    def __init__(self, model, variant: str = "bb+graph") -> None:
-        from .perception import parse_variant
-
+    def __init__(self, model=None, variant: str = "bb+graph") -> None:
         if model is None:
             raise ProbeplanError("--naming llm needs a language model: give --llm openai:MODEL, record:FILE "
                                  "or replay:FILE")
@@ -96,11 +95,6 @@ class LLMNamer(Namer):
 
     def details(self) -> dict:
         return dict(self._details)
-
-
-@namers.register("llm")
-def _llm_namer(model=None, variant: str = "bb+graph") -> LLMNamer:
-    return LLMNamer(model, variant)
 
 
 def _disagreement(name: str, detection: DetectedObject) -> int:

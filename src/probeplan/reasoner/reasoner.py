@@ -31,7 +31,9 @@ import numpy as np
 
 from ..knowledge import Entry, KnowledgeBase, Provenance
 from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, Views
-from ..model import ELASTIC_PROPERTY, ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task
+from ..model import (
+    ELASTIC_PROPERTY, Dimension, ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task,
+)
 from .namers import Namer, NamedObject
 from .perception import DetectedObject, Perception, perceive
 from .probing import ProbeDecision, Prober
@@ -47,9 +49,8 @@ PROBE_RETRIES = 2
 Progress = Callable[[str, int, int], None]
 
 
-def possible_properties(name: str) -> tuple[Property, ...]:
-    """What an object of this name's dimension can be: rigid, its dimension's elastic property, or plastic."""
-    dim = ObjectName.parse(name).dimension
+def possible_properties(dim: Dimension) -> tuple[Property, ...]:
+    """What an object of this dimension can be: rigid, the dimension's elastic property, or plastic."""
     return (Property.RIGID, ELASTIC_PROPERTY[dim], Property.PLASTIC)
 
 
@@ -106,10 +107,6 @@ class Reasoning:
     naming: dict = field(default_factory=dict)
     timings: dict[str, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
-
-    @property
-    def probed(self) -> list[ReasonedObject]:
-        return [o for o in self.objects if o.source == SOURCE_PROBED]
 
     def task(self, instruction: str) -> Task:
         return Task([o.scene_object() for o in self.objects], instruction)
@@ -202,29 +199,29 @@ class PropertyReasoner:
 
     def _settle(self, lab: Lab, obj: NamedObject, i: int, n: int, reasoning: Reasoning) -> ReasonedObject:
         timings = reasoning.timings
+        dim = ObjectName.parse(obj.name).dimension
+        allowed = possible_properties(dim)
         t = time.perf_counter()
         entry = self.kb.get(obj.name)
         timings["kb"] += time.perf_counter() - t
         if entry is not None:
             self.progress(f"{obj.name}: known ({', '.join(sorted(p.word for p in entry.properties))})", i + 1, n)
-            odd = set(entry.properties) - set(possible_properties(obj.name))
+            odd = set(entry.properties) - set(allowed)
             if odd:
                 reasoning.warnings.append(
                     f"{obj.name}: the knowledge base says {', '.join(sorted(p.value for p in odd))}, which a "
-                    f"{ObjectName.parse(obj.name).dimension.value} object cannot have; used as stored")
+                    f"{dim.value} object cannot have; used as stored")
             return ReasonedObject(obj.name, obj.detection, entry.properties, SOURCE_KB, entry.provenance.value,
                                   entry.evidence)
 
-        action = ProbeAction.for_dimension(ObjectName.parse(obj.name).dimension)
+        action = ProbeAction.for_dimension(dim)
         # The name decides the action and what the target is called; the place comes from perception.
-        target = replace(obj.detection.probe_target(), label=obj.name,
-                         dimension=ObjectName.parse(obj.name).dimension)
+        target = replace(obj.detection.probe_target(), label=obj.name, dimension=dim)
         record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
-        if decision.property not in possible_properties(obj.name):
+        if decision.property not in allowed:
             raise ProbeplanError(
                 f"prober {self.prober.name!r} decided {decision.property.value} for {obj.name}, which a "
-                f"{ObjectName.parse(obj.name).dimension.value} object cannot have "
-                f"(expected one of {', '.join(p.value for p in possible_properties(obj.name))})")
+                f"{dim.value} object cannot have (expected one of {', '.join(p.value for p in allowed)})")
 
         t = time.perf_counter()
         files = save_probe(record, self.out_dir / "probes" / obj.name) if self.out_dir is not None else None
