@@ -143,9 +143,7 @@ def detect(views: Views, background: Views, params: PerceptionParams = Perceptio
         for c in cands:
             fit(c, views.top, top_cam, side_cam, tz, params, profiles=fitted)
 
-    objects = []
-    for c in cands:
-        objects.append(_describe(c, views, background, palette))
+    objects = [_describe(c, views, background, palette) for c in cands]
     objects.sort(key=lambda o: (o.top_centre[0], o.top_centre[1]))
     for i, o in enumerate(objects, 1):
         o.index = i
@@ -181,8 +179,8 @@ def _describe(c: Candidate, views: Views, background: Views, palette: Palette) -
     dim, shape = dimension_and_shape(m)
     inner = cv2.erode(c.top_mask.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
     rgb = representative_colour(views.top[c.top_mask], background.top[c.top_mask], inner[c.top_mask])
-    blend = table_blend(views.top[inner if inner.sum() >= 20 else c.top_mask],
-                        background.top[inner if inner.sum() >= 20 else c.top_mask])
+    core = inner if inner.sum() >= 20 else c.top_mask     # a thin thing has no inside: all its pixels
+    blend = table_blend(views.top[core], background.top[core])
     colour = palette.classify(rgb, blend)
     ys, xs = np.nonzero(c.top_mask)
     top_box = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)

@@ -23,14 +23,12 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from ...lab.base import Views
+from ...lab.base import VIEWS, Views
 from ...model import ProbeplanError
 from ...registry import Registry
 from .colors import Palette
 from .detect import DetectedObject, PerceptionParams, detect
 from .grounding_dino import BoxDetection, GroundingDino, GroundingDinoParams
-
-VIEWS = ("top", "side")
 
 
 @runtime_checkable

@@ -47,12 +47,8 @@ class SceneScore:
                 "objects": [asdict(o) for o in self.objects]}
 
 
-def _parts(name: str) -> ObjectName:
-    return ObjectName.parse(name)
-
-
 def _agreement(truth: str, found: str) -> tuple[bool, bool]:
-    t, f = _parts(truth), _parts(found)
+    t, f = ObjectName.parse(truth), ObjectName.parse(found)
     return (t.dimension == f.dimension and t.shape == f.shape), t.color == f.color
 
 
@@ -106,7 +102,7 @@ def score_scene(found: Iterable[DetectedObject], truth_names: Sequence[str], *,
                 keys: Sequence[str] | None = None, max_distance: float = 0.05) -> SceneScore:
     """Score one scene: ``truth_names[i]`` (and ``truth_positions[i]``, world x, y) describe true object i."""
     found = list(found)
-    truth = [_parts(n).base for n in truth_names]
+    truth = [ObjectName.parse(n).base for n in truth_names]
     keys = list(keys) if keys is not None else list(truth)
     if len(keys) != len(truth) or (truth_positions is not None and len(truth_positions) != len(truth)):
         raise ValueError("truth_names, truth_positions and keys must have the same length")

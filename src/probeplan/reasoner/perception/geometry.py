@@ -71,10 +71,6 @@ class PlaneGrid:
         p = np.atleast_2d(np.asarray(ij_or_cols, float))
         return np.column_stack([self.x0 + p[:, 0] * self.res, self.y0 + p[:, 1] * self.res])
 
-    def cell(self, xy: np.ndarray) -> np.ndarray:
-        p = np.atleast_2d(np.asarray(xy, float))
-        return np.column_stack([(p[:, 0] - self.x0) / self.res, (p[:, 1] - self.y0) / self.res])
-
     def homography(self, cam: CameraModel, z: float) -> np.ndarray:
         """3 × 3 map from grid (col, row, 1) to image pixels for the plane at height ``z``."""
         T = np.asarray(cam.world_to_camera, float)
@@ -89,10 +85,6 @@ class PlaneGrid:
                                   flags=(cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR) | cv2.WARP_INVERSE_MAP,
                                   borderMode=cv2.BORDER_CONSTANT, borderValue=0)
         return out.astype(bool) if image.dtype == bool else out
-
-    @property
-    def cell_area(self) -> float:
-        return self.res * self.res
 
 
 def footprint_outline(mask: np.ndarray, grid: PlaneGrid, *, convex: bool) -> np.ndarray:

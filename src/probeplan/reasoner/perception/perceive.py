@@ -66,12 +66,13 @@ def perceive(views: Views, background: Views, params: PerceptionParams | None = 
     is the classical segmentation.
     """
     t0 = time.perf_counter()
+    params = params or PerceptionParams()
     if detector is None:
-        objects = detect(views, background, params or PerceptionParams(), palette)
+        objects = detect(views, background, params, palette)
     else:
         from .detectors import resolve_detector
 
-        objects = resolve_detector(detector).detect(views, background, params or PerceptionParams(), palette)
+        objects = resolve_detector(detector).detect(views, background, params, palette)
     for o, name in zip(objects, disambiguate(o.name for o in objects)):
         o.name = name
     return Perception(objects, views, time.perf_counter() - t0)

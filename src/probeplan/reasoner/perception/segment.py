@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from ...model import ProbeplanError
+
 
 @dataclass(frozen=True)
 class SegmentParams:
@@ -52,8 +54,6 @@ class Difference:
 def difference(image: np.ndarray, background: np.ndarray) -> Difference:
     """Compare ``image`` with ``background`` (both H × W × 3 uint8, same camera)."""
     if image.shape != background.shape:
-        from ...model import ProbeplanError
-
         raise ProbeplanError(f"image {image.shape} and empty-table image {background.shape} differ in size")
     I = image.astype(np.float32) + 1.0
     B = background.astype(np.float32) + 1.0
