@@ -45,9 +45,6 @@ import numpy as np
 from ...lab.base import PHASES, VIEWS, ProbeRecord
 from ...model import Dimension, ProbeAction, ProbeplanError
 
-#: The action the robot performs for each dimension; the record must show that action.
-ACTION_FOR = {d: ProbeAction.for_dimension(d) for d in Dimension}
-
 
 @dataclass(frozen=True)
 class SilhouetteParams:
@@ -296,7 +293,7 @@ def _sensing(record: ProbeRecord) -> dict[str, float]:
     if "commanded_travel" in s.extra and len(s.extra["commanded_travel"]):
         commanded = float(s.extra["commanded_travel"][0])
     out["commanded_travel_m"] = commanded
-    out["travel_ratio"] = _ratio(travel, commanded) if commanded == commanded else math.nan
+    out["travel_ratio"] = _ratio(travel, commanded)        # NaN when the commanded travel is unknown
     out["stiffness_n_per_m"] = _ratio(out["end_force_n"], max(travel, 1e-4))
     return out
 
@@ -309,9 +306,10 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
     action that does not match the dimension.
     """
     dimension = Dimension(dimension)
-    if record.action is not ACTION_FOR[dimension]:
+    expected = ProbeAction.for_dimension(dimension)        # the record must show the action of the dimension
+    if record.action is not expected:
         raise ProbeplanError(f"probe record: a {dimension.value} object is probed by "
-                             f"{ACTION_FOR[dimension].value}, but the record shows {record.action.value}")
+                             f"{expected.value}, but the record shows {record.action.value}")
     sil: dict[str, dict[str, Silhouette]] = {}
     for view in VIEWS:
         if view not in record.background or view not in record.cameras:
