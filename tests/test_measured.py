@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import copy
 import os
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -174,16 +171,11 @@ def test_calibrate_command_writes_thresholds_features_and_report(tmp_path, monke
     assert report["training_accuracy"]["accuracy_pct"] == 100.0
 
 
-def test_calibrate_command_bad_seeds_is_one_line_and_exit_2(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "probeplan.cli", "calibrate", "probing", "--seeds", "3-x",
-                        "--out", str(tmp_path)], capture_output=True, text=True,
-                       env={**os.environ, "PYTHONWARNINGS": "ignore"})
-    if r.returncode != 0 and "No module named probeplan.cli.__main__" in r.stderr:
-        r = subprocess.run([str(Path(sys.executable).parent / "probeplan"), "calibrate", "probing", "--seeds", "3-x",
-                            "--out", str(tmp_path)], capture_output=True, text=True)
-    assert r.returncode == 2
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and "--seeds" in lines[0] and "Traceback" not in r.stderr
+def test_calibrate_command_bad_seeds_is_one_line_and_exit_2(tmp_path, cli):
+    code, _, err = cli("calibrate", "probing", "--seeds", "3-x", "--out", str(tmp_path))
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "--seeds" in lines[0] and "Traceback" not in err
 
 
 # ------------------------------------------------------------------------------------------- real records

@@ -234,7 +234,7 @@ def test_knn_graph_joins_each_vertex_to_its_three_nearest():
 
 
 def test_annotation_variants(mixed):
-    raw = mixed.views.images
+    raw = {k: img.copy() for k, img in mixed.views.images.items()}    # as captured, before any drawing
     imgs = {v: mixed.annotated(v) for v in ANNOTATION_VARIANTS}
     assert all(np.array_equal(imgs["none"][k], raw[k]) for k in raw)
     for v in ("bb", "graph", "bb+graph"):
@@ -250,8 +250,8 @@ def test_annotation_variants(mixed):
     assert np.all(imgs["graph"]["top"][mid[1], mid[0]] == 255)
     # bb+graph contains the box outline colours of bb
     assert np.array_equal(imgs["bb+graph"]["top"][o[0].top_box[1], o[0].top_box[0]], imgs["bb"]["top"][o[0].top_box[1], o[0].top_box[0]])
-    # raw images are never modified
-    assert np.array_equal(raw["top"], mixed.views.images["top"])
+    # the captured images are never drawn on
+    assert all(np.array_equal(raw[k], mixed.views.images[k]) for k in raw)
 
 
 def test_variant_names():
