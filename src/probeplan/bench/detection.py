@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..dataset import INSTANCE_NUMBERS
 from ..model import ProbeplanError
 from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
 from .paper import paper
@@ -47,9 +46,6 @@ class DetectionBenchmark(Benchmark):
     offline_methods = ("offline",)
     llm_methods = ("none", "bb", "graph", "bb+graph")
 
-    def cases(self, opts: SweepOptions) -> list[str]:
-        return [str(n) for n in (opts.instances or INSTANCE_NUMBERS)]
-
     def unavailable(self, opts: SweepOptions) -> str | None:
         from . import stages
 
@@ -58,10 +54,12 @@ class DetectionBenchmark(Benchmark):
     def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
         from . import stages
 
+        no_answer = ""
         if trial.method == "offline":
             cap = stages.offline_scene(int(trial.case), trial.scene_seed, opts.cache_dir)
             score = stages.score_found(cap)
             found = [o.name for o in cap.found]
+            missed, extra = score.missed, score.phantoms
         else:
             cap = stages.capture_instance(int(trial.case), trial.scene_seed)
             try:
@@ -69,21 +67,16 @@ class DetectionBenchmark(Benchmark):
             except ProbeplanError as e:
                 if not stages.is_no_answer(e):
                     raise
-                return self._no_answer(trial, cap, str(e))
-            score = stages.score_found(cap, names=found)
-        n = len(cap.truth_names)
-        missed = max(0, n - len(found)) if trial.method != "offline" else score.missed
-        extra = max(0, len(found) - n) if trial.method != "offline" else score.phantoms
-        return {"instance": int(trial.case), "scene_seed": trial.scene_seed, "objects": n, "found": len(found),
-                "missed": missed, "hallucinated": extra, "success": missed == 0 and extra == 0,
-                "names": found}
-
-    @staticmethod
-    def _no_answer(trial: Trial, cap, error: str) -> dict:
-        """The model gave no usable object list: nothing detected."""
-        n = len(cap.truth_names)
-        return {"instance": int(trial.case), "scene_seed": trial.scene_seed, "objects": n, "found": 0,
-                "missed": n, "hallucinated": 0, "success": False, "names": [], "no_answer": error}
+                found, no_answer = [], str(e)      # the model gave no usable object list: nothing detected
+            # scored by count: the model's list has no positions to match the true objects by
+            n = len(cap.truth_names)
+            missed, extra = max(0, n - len(found)), max(0, len(found) - n)
+        result = {"instance": int(trial.case), "scene_seed": trial.scene_seed, "objects": len(cap.truth_names),
+                  "found": len(found), "missed": missed, "hallucinated": extra,
+                  "success": missed == 0 and extra == 0, "names": found}
+        if no_answer:
+            result["no_answer"] = no_answer
+        return result
 
     def csv_fields(self, records: list[dict]) -> list[str]:
         return ["instance", "scene_seed", "objects", "found", "missed", "hallucinated", "success", "names",
@@ -93,10 +86,7 @@ class DetectionBenchmark(Benchmark):
         pp = paper("detection")
         s = Summary(self.name)
         rows = []
-        for m in self.methods(opts):
-            recs = [r for r in records if r["method"] == m]
-            if not recs:
-                continue
+        for m, recs in self.records_by_method(records, opts).items():
             rates = detection_rates(recs)
             s.metrics[m] = rates
             p = pp.get(PAPER_NAMES.get(m, ""), {})
@@ -122,12 +112,12 @@ class DetectionBenchmark(Benchmark):
         best = pp["BB+Graph"]["success"]
         return [[PAPER_NAMES.get(m, m), "success (%)", r["success"],
                  pp[PAPER_NAMES[m]]["success"] if m in PAPER_NAMES else f"{best:.2f} (BB+Graph)"]
-                for m, r in summary.metrics.items() if m != "headline"]
+                for m, r in summary.method_metrics().items()]
 
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
         """Success rate per input variant, the paper's four beside ours (Fig. 7b's layout)."""
         pp = paper("detection")
-        ours = {PAPER_NAMES.get(m, m): r["success"] for m, r in summary.metrics.items() if m != "headline"}
+        ours = {PAPER_NAMES.get(m, m): r["success"] for m, r in summary.method_metrics().items()}
         groups = list(dict.fromkeys(list(pp) + list(ours)))
         return [grouped_bars(out_dir / "table1b_detection.png", "Object detection: success rate", groups,
                              {"ours": [ours.get(g) for g in groups]},

@@ -182,18 +182,16 @@ def offline_scene(number: int, seed: int, cache_dir: str = "") -> SceneCapture:
 
 @dataclass(frozen=True)
 class _Named:
-    """A found object known only by its name (a language model's answer has no positions)."""
+    """A found object reduced to what scoring needs: its name and where it lies on the table."""
 
     name: str
-    position: tuple[float, float] | None = None
+    position: tuple[float, float]
 
 
-def score_found(capture: SceneCapture, found: list[Any] | None = None, names: list[str] | None = None):
-    """Score perception's objects by position, or a list of names by the best agreement of names."""
+def score_found(capture: SceneCapture, found: list[Any] | None = None):
+    """Score found objects (by default perception's) against the scene's true objects, by table position."""
     from ..reasoner.perception import score_scene
 
-    if names is not None:
-        return score_scene([_Named(n) for n in names], capture.truth_names, keys=capture.truth_specs)
     if found is None:
         found = capture.found if capture.found is not None else capture.perception.objects
     return score_scene(found, capture.truth_names, truth_positions=capture.truth_positions, keys=capture.truth_specs)
