@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..dataset import INSTANCE_NUMBERS
 from ..model import ProbeplanError
 from ..registry import Registry
 from .trial import Trial
@@ -71,6 +72,10 @@ class Summary:
         return {"benchmark": self.benchmark, "metrics": self.metrics, "targets": self.targets,
                 "tables": [t.to_dict() for t in self.tables]}
 
+    def method_metrics(self) -> dict[str, Any]:
+        """The metrics without the headline lines, for a benchmark whose metrics are keyed by method."""
+        return {k: v for k, v in self.metrics.items() if k != "headline"}
+
 
 class Benchmark(abc.ABC):
     name: str = "benchmark"
@@ -80,9 +85,13 @@ class Benchmark(abc.ABC):
     llm_methods: tuple[str, ...] = ()
 
     # ---- which trials -------------------------------------------------------------------------
+    @property
+    def known_methods(self) -> tuple[str, ...]:
+        return self.offline_methods + self.llm_methods
+
     def methods(self, opts: SweepOptions) -> list[str]:
         """The methods this sweep runs: those asked for, or every method the --llm setting allows."""
-        known = self.offline_methods + self.llm_methods
+        known = self.known_methods
         if not opts.methods:
             return list(self.offline_methods + (self.llm_methods if opts.uses_llm else ()))
         chosen = [m for m in opts.methods if m in known]
@@ -96,9 +105,9 @@ class Benchmark(abc.ABC):
                                  "give --llm openai:MODEL or --llm replay:DIR")
         return chosen
 
-    @abc.abstractmethod
     def cases(self, opts: SweepOptions) -> list[str]:
-        """The cases (instances, objects) of the sweep, as strings."""
+        """The cases of the sweep, as strings: by default the paper instances asked for (all 38 when none were)."""
+        return [str(n) for n in (opts.instances or INSTANCE_NUMBERS)]
 
     def variant(self, opts: SweepOptions) -> str:
         """A run-wide setting, other than seed and model, that changes every trial's outcome."""
@@ -124,6 +133,11 @@ class Benchmark(abc.ABC):
         """Run one trial and return its JSON-able result. Raise ProbeplanError for a problem a user can fix."""
 
     # ---- aggregation ----------------------------------------------------------------------------
+    def records_by_method(self, records: list[dict], opts: SweepOptions) -> dict[str, list[dict]]:
+        """The records of each method of the sweep that has any, in the sweep's order of methods."""
+        by = {m: [r for r in records if r["method"] == m] for m in self.methods(opts)}
+        return {m: rs for m, rs in by.items() if rs}
+
     @abc.abstractmethod
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         """Tables and metrics from the records of finished trials (successful ones carry ``status == 'ok'``)."""

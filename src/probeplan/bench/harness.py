@@ -16,7 +16,7 @@ import tempfile
 import time
 import traceback
 from contextlib import nullcontext
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..model import ProbeplanError
@@ -142,13 +142,13 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
     started = time.perf_counter()
     out_dir = Path(out_dir)
     if opts.uses_llm:
-        opts = SweepOptions(**{**vars(opts), "llm": check_sweep_llm(opts.llm)})
+        opts = replace(opts, llm=check_sweep_llm(opts.llm))
     if not opts.cache_dir:
-        opts = SweepOptions(**{**vars(opts), "cache_dir": str((out_dir / "cache").resolve())})
+        opts = replace(opts, cache_dir=str((out_dir / "cache").resolve()))
     runs: list[BenchmarkRun] = []
     for name in names:
         bench = get_benchmark(name)
-        known = set(bench.offline_methods + bench.llm_methods)
+        known = set(bench.known_methods)
         if skip_unavailable and opts.methods and not known & set(opts.methods):
             runs.append(BenchmarkRun(bench, [], skipped_reason="none of the methods asked for is one of its own "
                                                                 f"({', '.join(sorted(known))})"))

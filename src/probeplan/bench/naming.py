@@ -15,7 +15,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..dataset import INSTANCE_NUMBERS
 from ..model import ProbeplanError
 from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
 from .paper import paper
@@ -24,22 +23,28 @@ from .scoring import index_order, name_parts_ok, pct
 from .trial import Trial
 
 
+def _part_rates(objects: list[dict]) -> dict:
+    """Over scored names: how many, and the dimension / shape / total / colour rates."""
+    n = len(objects)
+    return {"n": n, "dim": pct(sum(o["dim_ok"] for o in objects), n),
+            "shape": pct(sum(o["shape_ok"] for o in objects), n),
+            "total": pct(sum(o["dim_ok"] and o["shape_ok"] for o in objects), n),
+            "color": pct(sum(o["color_ok"] for o in objects), n)}
+
+
 def naming_rates(records: list[dict]) -> dict[str, dict]:
     """Per paper object index: occurrences and dimension / shape / total / colour rates."""
     per: dict[str, list[dict]] = {}
     for r in records:
         for o in r["result"]["objects"]:
             per.setdefault(o["object"], []).append(o)
-    out = {}
-    for idx in sorted(per, key=index_order):
-        os_ = per[idx]
-        n = len(os_)
-        out[idx] = {"n": n, "dim": pct(sum(o["dim_ok"] for o in os_), n),
-                    "shape": pct(sum(o["shape_ok"] for o in os_), n),
-                    "total": pct(sum(o["dim_ok"] and o["shape_ok"] for o in os_), n),
-                    "color": pct(sum(o["color_ok"] for o in os_), n),
-                    "names": sorted({o["predicted"] or "(none)" for o in os_})}
-    return out
+    return {idx: {**_part_rates(per[idx]), "names": sorted({o["predicted"] or "(none)" for o in per[idx]})}
+            for idx in sorted(per, key=index_order)}
+
+
+def _cells(rates: dict) -> list:
+    """One method's cells of a table row: names, dim %, shape %, total %, colour % (blank when none)."""
+    return [rates.get("n", 0), rates.get("dim"), rates.get("shape"), rates.get("total"), rates.get("color")]
 
 
 @benchmarks.register("naming")
@@ -49,9 +54,6 @@ class NamingBenchmark(Benchmark):
     paper_ref = "paper Table 1a"
     offline_methods = ("offline",)
     llm_methods = ("llm",)
-
-    def cases(self, opts: SweepOptions) -> list[str]:
-        return [str(n) for n in (opts.instances or INSTANCE_NUMBERS)]
 
     def unavailable(self, opts: SweepOptions) -> str | None:
         from . import stages
@@ -89,8 +91,9 @@ class NamingBenchmark(Benchmark):
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         pp = paper("naming")["objects"]
         s = Summary(self.name)
-        methods = [m for m in self.methods(opts) if any(r["method"] == m for r in records)]
-        rates = {m: naming_rates([r for r in records if r["method"] == m]) for m in methods}
+        by_method = self.records_by_method(records, opts)
+        methods = list(by_method)
+        rates = {m: naming_rates(recs) for m, recs in by_method.items()}
         objects = sorted({i for r in rates.values() for i in r} | set(pp), key=index_order)
         cols = ["object"]
         for m in methods:
@@ -100,18 +103,16 @@ class NamingBenchmark(Benchmark):
         for idx in objects:
             row: list = [idx]
             for m in methods:
-                r = rates[m].get(idx, {})
-                row += [r.get("n", 0), r.get("dim"), r.get("shape"), r.get("total"), r.get("color")]
+                row += _cells(rates[m].get(idx, {}))
             p = pp.get(idx, {})
             row += [p.get("dim"), p.get("shape"), p.get("total")]
             rows.append(row)
         totals: list = ["all"]
         for m in methods:
-            objs = [o for r in records if r["method"] == m for o in r["result"]["objects"]]
-            n = len(objs)
-            totals += [n, pct(sum(o["dim_ok"] for o in objs), n), pct(sum(o["shape_ok"] for o in objs), n),
-                       pct(sum(o["dim_ok"] and o["shape_ok"] for o in objs), n), pct(sum(o["color_ok"] for o in objs), n)]
-            s.metrics[m] = {"names": n, "total": totals[-2], "color": totals[-1], "by_object": rates[m],
+            every = _part_rates([o for r in by_method[m] for o in r["result"]["objects"]])
+            totals += _cells(every)
+            s.metrics[m] = {"names": every["n"], "total": every["total"], "color": every["color"],
+                            "by_object": rates[m],
                             "worst_object": min(rates[m].items(), key=lambda kv: kv[1]["total"])[0] if rates[m] else None}
         totals += [None, None, None]
         rows.append(totals)
@@ -138,8 +139,8 @@ class NamingBenchmark(Benchmark):
         pp = paper("naming")["objects"]
         worst_paper = min(pp.items(), key=lambda kv: kv[1]["total"])
         rows = []
-        for m, r in summary.metrics.items():
-            if m == "headline" or not r["by_object"]:
+        for m, r in summary.method_metrics().items():
+            if not r["by_object"]:
                 continue
             w = r["worst_object"]
             rows.append([m, f"dimension and shape right, all {r['names']} names (%)", r["total"], None])
@@ -152,9 +153,7 @@ class NamingBenchmark(Benchmark):
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
         pp = paper("naming")["objects"]
         files = []
-        for m, met in summary.metrics.items():
-            if m == "headline":
-                continue
+        for m, met in summary.method_metrics().items():
             objs = sorted(set(met["by_object"]) | set(pp), key=index_order)
             ours = {f"{m}: {k}": [met["by_object"].get(i, {}).get(k) for i in objs] for k in ("dim", "shape", "total")}
             files.append(grouped_bars(out_dir / f"table1a_naming_{m}.png", f"Object naming ({m})", objs, ours,

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..dataset import INSTANCE_NUMBERS, instance_task
+from ..dataset import instance_task
 from ..model import ProbeplanError, optimal_plan_length
 from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
 from .paper import paper
@@ -68,9 +68,6 @@ class PlanningBenchmark(Benchmark):
     offline_methods = ("offline",)
     llm_methods = ("llm",)
 
-    def cases(self, opts: SweepOptions) -> list[str]:
-        return [str(n) for n in (opts.instances or INSTANCE_NUMBERS)]
-
     def unavailable(self, opts: SweepOptions) -> str | None:
         from . import stages
 
@@ -102,11 +99,7 @@ class PlanningBenchmark(Benchmark):
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         pp = paper("planning")
         s = Summary(self.name)
-        by_method: dict[str, dict] = {}
-        for method in self.methods(opts):
-            recs = [r for r in records if r["method"] == method]
-            if recs:
-                by_method[method] = planning_rates(recs)
+        by_method = {m: planning_rates(recs) for m, recs in self.records_by_method(records, opts).items()}
         cols = ["replans"]
         for m in by_method:
             cols += [f"{m}: Case I kept %", f"{m}: success %", f"{m}: Case II", f"{m}: other"]
@@ -125,7 +118,7 @@ class PlanningBenchmark(Benchmark):
                  f"run through (syntax error, crash, blocked operation), counted as neither. "
                  f"The paper reports {pp['case_ii_initial']} Case II trials at the first attempt, "
                  f"over 38 instances × 10 trials with GPT-4o."))
-        s.metrics = {m: rates for m, rates in by_method.items()}
+        s.metrics = dict(by_method)
         headline = []
         for m, rates in by_method.items():
             headline.append(f"{m}: success {rates['overall'][0]} % at round 0, {rates['overall'][-1]} % after "
@@ -142,9 +135,7 @@ class PlanningBenchmark(Benchmark):
     def headline_rows(self, summary: Summary) -> list[list]:
         pp = paper("planning")
         rows = []
-        for m, r in summary.metrics.items():
-            if m == "headline":
-                continue
+        for m, r in summary.method_metrics().items():
             rows.append([m, "success at round 0 (%)", r["overall"][0], pp["overall"][0]])
             rows.append([m, f"success after {MAX_REPLANS} replans (%)", r["overall"][-1], pp["overall"][-1]])
             rows.append([m, "optimal length at round 0 (%)", r["optimal_at_round_0"], None])
@@ -153,9 +144,7 @@ class PlanningBenchmark(Benchmark):
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
         pp = paper("planning")
         series = {}
-        for m, rates in summary.metrics.items():
-            if m == "headline":
-                continue
+        for m, rates in summary.method_metrics().items():
             series[f"{m}: Case I kept"] = rates["case_i"]
             series[f"{m}: success"] = rates["overall"]
         return [curves(out_dir / "fig9a_replanning.png", "Task planning: success after r replans",

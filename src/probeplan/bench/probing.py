@@ -137,7 +137,7 @@ class ProbingBenchmark(Benchmark):
 
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         s = Summary(self.name)
-        methods = [m for m in self.methods(opts) if any(r["method"] == m for r in records)]
+        methods = list(self.records_by_method(records, opts))
         if opts.objects_dir:
             self._user_table(s, records, methods, opts)
             return s
