@@ -16,6 +16,18 @@ def use_agg() -> None:
     matplotlib.use("Agg", force=True)
 
 
+def _save(fig, ax, path: Path, *, legend_size: int) -> Path:
+    """Put the legend beside the axes (so it never hides a bar or a point), write the PNG, free the figure."""
+    import matplotlib.pyplot as plt
+
+    ax.legend(fontsize=legend_size, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
 def grouped_bars(path: Path, title: str, groups: Sequence[str], series: dict[str, Sequence[float | None]],
                  *, paper_series: dict[str, Sequence[float | None]] | None = None, ylabel: str = "success rate (%)",
                  xlabel: str = "", ylim: tuple[float, float] = (0, 105)) -> Path:
@@ -47,13 +59,7 @@ def grouped_bars(path: Path, title: str, groups: Sequence[str], series: dict[str
         ax.set_xlabel(xlabel)
     ax.set_title(title)
     ax.grid(axis="y", alpha=0.3)
-    # Beside the axes, so the legend never hides a bar.
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save(fig, ax, path, legend_size=7)
 
 
 def curves(path: Path, title: str, x: Sequence[int], series: dict[str, Sequence[float]],
@@ -75,9 +81,4 @@ def curves(path: Path, title: str, x: Sequence[int], series: dict[str, Sequence[
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save(fig, ax, path, legend_size=8)

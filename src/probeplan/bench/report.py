@@ -21,8 +21,8 @@ def fmt(value: Any) -> str:
     return str(value).replace("|", "\\|")
 
 
-def markdown_table(table: Table, heading: str = "###") -> str:
-    lines = [f"{heading} {table.title}", ""]
+def markdown_table(table: Table) -> str:
+    lines = [f"### {table.title}", ""]
     lines.append("| " + " | ".join(table.columns) + " |")
     lines.append("|" + "|".join("---" for _ in table.columns) + "|")
     for row in table.rows:
@@ -30,6 +30,11 @@ def markdown_table(table: Table, heading: str = "###") -> str:
     if table.note:
         lines += ["", table.note]
     return "\n".join(lines) + "\n"
+
+
+def targets_table(targets: list[dict]) -> Table:
+    """The benchmarks' targets, each with what was measured and whether it was met."""
+    return Table("Targets", ["target", "measured", "met"], [[t["target"], t["measured"], t["met"]] for t in targets])
 
 
 def provenance(result: "SweepResult") -> str:
@@ -74,8 +79,7 @@ def render_report(result: "SweepResult") -> str:
         for t in run.summary.tables:
             parts.append(markdown_table(t))
         if run.summary.targets:
-            rows = [[t["target"], t["measured"], t["met"]] for t in run.summary.targets]
-            parts.append(markdown_table(Table("Targets", ["target", "measured", "met"], rows)))
+            parts.append(markdown_table(targets_table(run.summary.targets)))
         if run.failed:
             errors = sorted({f["error"] for f in run.failed})
             parts.append("Failed trials (not counted in the tables above):\n")
@@ -113,11 +117,9 @@ def render_results_section(result: "SweepResult") -> str:
         "The paper's numbers are GPT-4o's; it has no offline methods, so beside ours the paper column shows "
         "its closest published figure, or nothing where it published none.",
         "",
-        markdown_table(Table("Headline figures", ["benchmark", "method", "metric", "ours", "paper"], rows),
-                       heading="###"),
+        markdown_table(Table("Headline figures", ["benchmark", "method", "metric", "ours", "paper"], rows)),
     ]
     if targets:
-        parts.append(markdown_table(Table("Targets", ["target", "measured", "met"],
-                                          [[t["target"], t["measured"], t["met"]] for t in targets]), heading="###"))
+        parts.append(markdown_table(targets_table(targets)))
     parts.append("The full tables, per-trial CSV/JSON and the figures are in the output directory's `report.md`.")
     return "\n".join(parts).rstrip() + "\n"
