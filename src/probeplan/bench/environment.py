@@ -23,12 +23,12 @@ def _git_commit() -> str:
     try:
         out = subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"],
                              capture_output=True, text=True, timeout=5)
-    except (OSError, subprocess.SubprocessError):
+        if out.returncode != 0:
+            return ""
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=5).stdout.strip()
+    except (OSError, subprocess.SubprocessError):   # no git, or a slow status (a large tree) timed out
         return ""
-    if out.returncode != 0:
-        return ""
-    dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
-                           capture_output=True, text=True, timeout=5).stdout.strip()
     return out.stdout.strip() + ("+local changes" if dirty else "")
 
 
