@@ -142,13 +142,31 @@ run_sweep(["arith"], SweepOptions(trials=5, seed=7, methods=("slow",)), Path(sys
 """
 
 
-def test_a_killed_run_keeps_every_finished_trial_and_resumes(tmp_path):
+def _start_sweep(script: str, out_dir: Path) -> subprocess.Popen:
+    """Run a sweep script in a process of its own (it imports this module to register the arith benchmark)."""
     env = dict(os.environ, PYTHONPATH=str(HERE) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    proc = subprocess.Popen([sys.executable, "-c", KILL_SCRIPT, str(tmp_path)], env=env)
-    store = tmp_path / STORE_NAME
+    return subprocess.Popen([sys.executable, "-c", script, str(out_dir)], env=env)
+
+
+def _wait_for_records(store: Path, n: int) -> None:
+    """Poll the store until it holds ``n`` records (giving up after a minute; the caller's asserts then fail)."""
     deadline = time.time() + 60
-    while time.time() < deadline and (not store.exists() or len(read_records(store)) < 3):
+    while time.time() < deadline and (not store.exists() or len(read_records(store)) < n):
         time.sleep(0.1)
+
+
+def _running(pid: int) -> bool:
+    """True while ``pid`` is a live process (an exited one waiting to be reaped does not count)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def test_a_killed_run_keeps_every_finished_trial_and_resumes(tmp_path):
+    proc = _start_sweep(KILL_SCRIPT, tmp_path)
+    store = tmp_path / STORE_NAME
+    _wait_for_records(store, 3)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     kept = read_records(store)
@@ -175,17 +193,16 @@ except KeyboardInterrupt:
 
 
 def test_an_interrupted_run_stops_its_workers_at_once(tmp_path):
-    env = dict(os.environ, PYTHONPATH=str(HERE) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    proc = subprocess.Popen([sys.executable, "-c", INTERRUPT_SCRIPT, str(tmp_path)], env=env)
+    proc = _start_sweep(INTERRUPT_SCRIPT, tmp_path)
     store = tmp_path / STORE_NAME
-    deadline = time.time() + 60
-    while time.time() < deadline and (not store.exists() or len(read_records(store)) < 6):
-        time.sleep(0.1)                      # cases 1 and 2 finish, both workers then hang on case 3
-    assert len(read_records(store)) == 6
+    _wait_for_records(store, 6)              # cases 1 and 2 finish, both workers then hang on case 3
+    kept = read_records(store)
+    assert len(kept) == 6
+    workers = {r["result"]["pid"] for r in kept}
+    assert proc.pid not in workers and all(_running(pid) for pid in workers)
     os.kill(proc.pid, signal.SIGINT)
-    start = time.time()
-    assert proc.wait(timeout=30) == 130
-    assert time.time() - start < 15          # not the 60 s a hanging trial would take
+    assert proc.wait(timeout=30) == 130      # a driver waiting for its hanging trials would take 60 s
+    assert not any(_running(pid) for pid in workers)
     assert len(read_records(store)) == 6
 
 
