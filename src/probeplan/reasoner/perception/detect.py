@@ -95,7 +95,7 @@ def _rounded(d):
 def _px_per_m2(cam: CameraModel, z: float) -> float:
     """Image pixels per square metre of the plane ``z`` around the image centre."""
     c = np.array([cam.width / 2, cam.height / 2])
-    p = geo.plane_points(cam, np.array([c, c + [10, 0], c + [0, 10]]), z)
+    p = cam.pixels_to_plane(np.array([c, c + [10, 0], c + [0, 10]]), z)
     (ax, ay), (bx, by) = p[1, :2] - p[0, :2], p[2, :2] - p[0, :2]
     a = abs(ax * by - ay * bx)
     return 100.0 / max(a, 1e-12)
@@ -165,7 +165,7 @@ def _top_regions(top_fg: np.ndarray, top_img: np.ndarray, density: float, params
 def _candidate(mask: np.ndarray, cam: CameraModel, tz: float, params: PerceptionParams) -> Candidate | None:
     cs, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     pts = np.vstack([c[:, 0] for c in cs]).astype(float) + geo.PIXEL_CENTRE
-    xy = geo.plane_points(cam, pts, tz)[:, :2]
+    xy = cam.pixels_to_plane(pts, tz)[:, :2]
     grid = geo.PlaneGrid.around(xy, params.grid_res, margin=0.01)
     base = grid.rectify(mask, cam, tz)
     if not base.any():

@@ -38,17 +38,6 @@ def camera_depth(cam: CameraModel, points: np.ndarray) -> np.ndarray:
     return np.atleast_2d(points) @ T[2, :3] + T[2, 3]
 
 
-def plane_points(cam: CameraModel, uv: np.ndarray, z: float) -> np.ndarray:
-    """World points at height ``z`` seen at pixels ``uv`` (N × 2) → (N × 3); vectorised pixel_to_plane."""
-    uv = np.atleast_2d(np.asarray(uv, float))
-    T = np.asarray(cam.world_to_camera, float)
-    R, t = T[:3, :3], T[:3, 3]
-    rays = np.linalg.solve(np.asarray(cam.K, float), np.column_stack([uv, np.ones(len(uv))]).T).T @ R
-    origin = -R.T @ t
-    s = (z - origin[2]) / rays[:, 2]
-    return origin + s[:, None] * rays
-
-
 @dataclass(frozen=True)
 class PlaneGrid:
     """A metric raster of part of a horizontal plane: cell (row i, col j) ↔ world (x0 + j·res, y0 + i·res)."""
