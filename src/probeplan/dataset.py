@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
+from typing import Iterable
 
 import yaml
 
@@ -28,15 +29,21 @@ class PaperObject:
 
 
 @lru_cache
+def _objects_file() -> dict[str, tuple[PaperObject, ...]]:
+    """objects.yaml, read once: its ``objects`` and ``lookalikes`` lists."""
+    data = _load("objects.yaml")
+    return {key: tuple(PaperObject(str(o["index"]), o["name"], o["spec"], o["description"]) for o in data[key])
+            for key in ("objects", "lookalikes")}
+
+
 def paper_objects() -> tuple[PaperObject, ...]:
     """The 14 objects of the paper, in index order."""
-    return tuple(PaperObject(str(o["index"]), o["name"], o["spec"], o["description"]) for o in _load("objects.yaml")["objects"])
+    return _objects_file()["objects"]
 
 
-@lru_cache
 def lookalikes() -> tuple[PaperObject, ...]:
     """Objects A, B (look like object 5) and C (looks like object 7) of paper Fig. 8."""
-    return tuple(PaperObject(str(o["index"]), o["name"], o["spec"], o["description"]) for o in _load("objects.yaml")["lookalikes"])
+    return _objects_file()["lookalikes"]
 
 
 def paper_object(index: int | str) -> PaperObject:
@@ -69,9 +76,14 @@ def ground_truth() -> dict[str, Property]:
     return {spec: Property.parse(v["property"]) for spec, v in _load("ground_truth.yaml")["labels"].items()}
 
 
-def instance_task(number: int) -> Task:
-    """Paper instance ``number`` as a planning task with ground-truth properties."""
-    objs = instance_objects(number)
+def truth_task(objects: Iterable[PaperObject]) -> Task:
+    """These paper objects as a planning task with their true properties; repeated names get ``_2``, ``_3`` …"""
+    objs = list(objects)
     truth = ground_truth()
     names = disambiguate(o.name for o in objs)
     return Task([SceneObject(n, frozenset({truth[o.spec]})) for n, o in zip(names, objs)], DEFAULT_INSTRUCTION)
+
+
+def instance_task(number: int) -> Task:
+    """Paper instance ``number`` as a planning task with ground-truth properties."""
+    return truth_task(instance_objects(number))

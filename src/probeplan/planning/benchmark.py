@@ -11,7 +11,7 @@ import statistics
 import time
 
 from .. import dataset
-from ..model import SceneObject, Task, disambiguate, optimal_plan_length
+from ..model import Task, optimal_plan_length
 from .base import DEFAULT_PLANNER, PlanningProblem, create_planner
 
 TARGET_SIZE = 1000
@@ -21,10 +21,7 @@ TARGET_SECONDS = 5.0
 def synthetic_task(size: int) -> Task:
     """``size`` objects drawn in turn from the paper's 14, with ground-truth properties."""
     objs = dataset.paper_objects()
-    truth = dataset.ground_truth()
-    chosen = [objs[i % len(objs)] for i in range(size)]
-    names = disambiguate(o.name for o in chosen)
-    return Task([SceneObject(n, frozenset({truth[o.spec]})) for n, o in zip(names, chosen)])
+    return dataset.truth_task(objs[i % len(objs)] for i in range(size))
 
 
 def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLANNER,
