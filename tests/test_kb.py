@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import sqlite3
 import sys
 from datetime import datetime
@@ -11,7 +12,6 @@ from datetime import datetime
 import numpy as np
 import pytest
 
-from probeplan.cli import main
 from probeplan.knowledge import (
     EXPORT_FORMAT, SCHEMA_VERSION, Entry, KnowledgeBase, Provenance, default_kb_path, resolve_kb_path,
 )
@@ -25,22 +25,15 @@ def kb(tmp_path):
 
 
 @pytest.fixture
-def cli(monkeypatch, capsys, tmp_path):
-    """Run ``probeplan ARGS`` in-process through the real entry point; returns (exit code, stdout, stderr)."""
+def cli(cli, monkeypatch, tmp_path):
+    """The shared ``cli`` runner, with stdin input and the knowledge base kept away from the user's files."""
     monkeypatch.delenv("PROBEPLAN_KB", raising=False)
     monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "xdg"))  # never touch the real user data directory
 
     def run(*args: str, stdin: str | None = None) -> tuple[int, str, str]:
-        monkeypatch.setattr(sys, "argv", ["probeplan", *args])
         if stdin is not None:
             monkeypatch.setattr(sys, "stdin", io.StringIO(stdin))
-        try:
-            main()
-            code = 0
-        except SystemExit as e:
-            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
-        out, err = capsys.readouterr()
-        return code, out, err
+        return cli(*args)
 
     return run
 
@@ -385,7 +378,7 @@ def test_cli_bad_input_is_one_line_and_changes_nothing(cli, tmp_path, args, mess
     assert out == ""
     assert len(err.strip().splitlines()) == 1 and err.startswith("probeplan: error: ")
     assert "Traceback" not in err
-    assert __import__("re").search(message, err), err
+    assert re.search(message, err), err
     with KnowledgeBase(db) as kb:
         assert kb.entries() == before
     assert files["garbage"].read_text() == "{not json"

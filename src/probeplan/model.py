@@ -10,6 +10,7 @@ human); that is recorded separately as provenance.
 from __future__ import annotations
 
 import re
+from collections import Counter
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Iterable
@@ -230,7 +231,7 @@ def active_constraints(objects: Iterable[SceneObject]) -> tuple[list[Constraint]
     with a plastic object but no compressible one it could never be satisfied,
     and the paper drops it (instances 1, 9, 18, 31, 36).
     """
-    present = set().union(*(o.properties for o in objects)) if objects else set()
+    present = set().union(*(o.properties for o in objects))
     kept, warnings = [], []
     for c in CONSTRAINTS:
         if c.requires <= present:
@@ -252,8 +253,8 @@ class Task:
     instruction: str = DEFAULT_INSTRUCTION
 
     def __post_init__(self) -> None:
-        names = [o.name for o in self.objects]
-        dupes = sorted({n for n in names if names.count(n) > 1})
+        counts = Counter(o.name for o in self.objects)
+        dupes = sorted(n for n, k in counts.items() if k > 1)
         if dupes:
             raise ProbeplanError(f"duplicate object name(s) in the task: {', '.join(dupes)}")
         if not self.objects:

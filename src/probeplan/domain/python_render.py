@@ -74,7 +74,7 @@ def _action_source(a: ActionSchema) -> list[str]:
 def render_domain(domain: Domain) -> str:
     """The ``Object`` and ``Box`` dataclasses and the ``Action`` class, as Python source."""
     props = [p for p in domain.predicates if p.kind is PredicateKind.PROPERTY]
-    states = [p for p in domain.predicates if p.kind is PredicateKind.STATE and p.name != "in_bin"]
+    states = [p for p in domain.state_predicates if p.name != "in_bin"]
     lines = [
         "from dataclasses import dataclass",
         "",

@@ -69,7 +69,7 @@ def describe_instance(task: Task, domain: Domain) -> Instance:
     if not is_pack_all(task.instruction):
         raise ProbeplanError(
             f"instruction {task.instruction!r} is not understood offline (expected 'Pack all the objects.')")
-    state_preds = [p.name for p in domain.predicates if p.kind is PredicateKind.STATE]
+    state_preds = [p.name for p in domain.state_predicates]
     initial = {o.name: {"in_bin": False} | {p: False for p in state_preds if p != "in_bin"}
                for o in task.objects}
     predicates = ["in_bin"]

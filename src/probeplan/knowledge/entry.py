@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from datetime import datetime, timezone
 from enum import Enum
 from pathlib import PurePath
@@ -124,7 +124,7 @@ class Entry:
         """Build an entry from :meth:`to_dict` output; only ``name`` and ``properties`` are required."""
         if not isinstance(data, Mapping):
             raise ProbeplanError(f"an entry must be a JSON object, not {type(data).__name__}")
-        unknown = sorted(set(data) - set(_FIELDS))
+        unknown = sorted(set(data) - {f.name for f in fields(cls)})
         if unknown:
             raise ProbeplanError(f"unknown field(s) in entry: {', '.join(map(str, unknown))}")
         for key in ("name", "properties"):
@@ -141,8 +141,6 @@ class Entry:
             updated_at=data.get("updated_at"),
         )
 
-
-_FIELDS = ("name", "properties", "provenance", "evidence", "created_at", "updated_at")
 
 #: The name of the export/import file format.
 EXPORT_FORMAT = "probeplan-kb/1"

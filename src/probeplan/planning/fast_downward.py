@@ -29,7 +29,6 @@ class FastDownwardPlanner(Planner):
         self.engine = engine
         self.name = engine
         self.reduce_symmetry = reduce_symmetry
-        self.optimal = ENGINES[engine] == "optimal"
 
     def _solve(self, problem) -> tuple[list[Step] | None, str]:
         from unified_planning.engines import PlanGenerationResultStatus as S
@@ -58,15 +57,17 @@ class FastDownwardPlanner(Planner):
         steps, status = self._solve(up_problem)
         details = {"engine": self.engine, "status": status, "symmetry_reduction": self.reduce_symmetry,
                    "problem_objects": len(up_problem.all_objects)}
-        if steps is None:
-            elapsed = time.perf_counter() - start
-            return PlanResult(Plan([]), self.name, elapsed, assemble_script(problem.domain_python, problem.instance,
-                                                                            Plan([])),
-                              solved=False, message=f"Fast Downward found no plan ({status})", details=details)
-        plan = expand_plan(Plan(steps), members) if self.reduce_symmetry else Plan(steps)
+        solved = steps is not None
+        if not solved:
+            plan = Plan([])
+        elif self.reduce_symmetry:
+            plan = expand_plan(Plan(steps), members)
+        else:
+            plan = Plan(steps)
         elapsed = time.perf_counter() - start
         script = assemble_script(problem.domain_python, problem.instance, plan)
-        return PlanResult(plan, self.name, elapsed, script, details=details)
+        return PlanResult(plan, self.name, elapsed, script, solved=solved,
+                          message=None if solved else f"Fast Downward found no plan ({status})", details=details)
 
 
 @planners.register("fast-downward-opt")

@@ -102,7 +102,6 @@ def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limit
                 env=dict(CLEAN_ENV, HOME=str(workdir), TMPDIR=str(workdir)),
                 pass_fds=(verdict.fileno(),), start_new_session=True, close_fds=True,
             )
-            timed_out = False
             try:
                 proc.stdin.write(json.dumps(request).encode())
                 proc.stdin.close()
