@@ -11,7 +11,7 @@ import pytest
 
 from probeplan.report import write_reports
 from probeplan.report.blocks import Code, Details, Figure, Figures, Heading, Para, Table, to_html, to_markdown
-from probeplan.reasoner.reasoner import save_png
+from probeplan.images import save_png
 
 
 def _png(path: Path, value: int) -> str:

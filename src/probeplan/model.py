@@ -91,6 +91,11 @@ ELASTIC_PROPERTY: dict[Dimension, Property] = {
 }
 
 
+def possible_properties(dim: Dimension) -> tuple[Property, ...]:
+    """What an object of this dimension can be: rigid, the dimension's elastic property, or plastic."""
+    return (Property.RIGID, ELASTIC_PROPERTY[dim], Property.PLASTIC)
+
+
 class Primitive(str, Enum):
     """The task-planning action primitives Ψ (paper Sec. 4.2)."""
 
@@ -186,6 +191,11 @@ class SceneObject:
     @property
     def base_name(self) -> str:
         return self._parsed.base
+
+    @property
+    def shape_field(self) -> str:
+        """The paper's ``shape`` field of an object: dimension and shape, e.g. ``3D_cuboid``."""
+        return f"{self.dimension.value}_{self.shape}"
 
     def has(self, prop: Property) -> bool:
         return prop in self.properties

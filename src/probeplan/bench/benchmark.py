@@ -72,6 +72,11 @@ class Summary:
         return {"benchmark": self.benchmark, "metrics": self.metrics, "targets": self.targets,
                 "tables": [t.to_dict() for t in self.tables]}
 
+    def target(self, target: str, percent: float | None, at_least: float, measured: str = "") -> None:
+        """Record whether a measured percentage reaches its target (no measurement: not met)."""
+        self.targets.append({"target": target, "measured": measured or f"{percent} %",
+                             "met": percent is not None and percent >= at_least})
+
     def method_metrics(self) -> dict[str, Any]:
         """The metrics without the headline lines, for a benchmark whose metrics are keyed by method."""
         return {k: v for k, v in self.metrics.items() if k != "headline"}

@@ -103,8 +103,7 @@ class DetectionBenchmark(Benchmark):
                                  for m, r in s.metrics.items() if isinstance(r, dict)]
         if "offline" in s.metrics:
             r = s.metrics["offline"]
-            s.targets.append({"target": "offline detection 100 %", "measured": f"{r['success']} %",
-                              "met": r["success"] == 100.0})
+            s.target("offline detection 100 %", r["success"], 100.0)
         return s
 
     def headline_rows(self, summary: Summary) -> list[list]:

@@ -128,11 +128,8 @@ class NamingBenchmark(Benchmark):
                                  for m in methods if rates[m]]
         if "offline" in rates and rates["offline"]:
             worst = min(r["total"] for r in rates["offline"].values())
-            s.targets.append({"target": "offline naming ≥ 99 % on every object", "measured": f"lowest {worst} %",
-                              "met": worst >= 99.0})
-            color = s.metrics["offline"]["color"]
-            s.targets.append({"target": "offline colour ≥ 95 %", "measured": f"{color} %",
-                              "met": color is not None and color >= 95.0})
+            s.target("offline naming ≥ 99 % on every object", worst, 99.0, measured=f"lowest {worst} %")
+            s.target("offline colour ≥ 95 %", s.metrics["offline"]["color"], 95.0)
         return s
 
     def headline_rows(self, summary: Summary) -> list[list]:

@@ -8,18 +8,11 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..fileio import write_atomically
 from .trial import TRIAL_FIELDS
 
 if TYPE_CHECKING:
     from .harness import BenchmarkRun, SweepResult
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Replace ``path`` in one step, so a reader never sees half a file."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
 
 
 def _cell(value) -> str | int | float:

@@ -126,10 +126,8 @@ class PlanningBenchmark(Benchmark):
         s.metrics["headline"] = headline
         if "offline" in by_method:
             r = by_method["offline"]
-            s.targets.append({"target": "offline planner: 100 % valid at round 0",
-                              "measured": f"{r['overall'][0]} %", "met": r["overall"][0] == 100.0})
-            s.targets.append({"target": "offline planner: optimal length at round 0",
-                              "measured": f"{r['optimal_at_round_0']} %", "met": r["optimal_at_round_0"] == 100.0})
+            s.target("offline planner: 100 % valid at round 0", r["overall"][0], 100.0)
+            s.target("offline planner: optimal length at round 0", r["optimal_at_round_0"], 100.0)
         return s
 
     def headline_rows(self, summary: Summary) -> list[list]:

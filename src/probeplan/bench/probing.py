@@ -167,9 +167,7 @@ class ProbingBenchmark(Benchmark):
         s.metrics["headline"] = [f"{m}: {overall[m][0]} % over {overall[m][1]} trials of objects 1–14"
                                  for m in methods if overall[m][1]]
         if "measured" in methods and overall["measured"][1]:
-            acc = overall["measured"][0]
-            s.targets.append({"target": "measured ≥ 98 % overall (objects 1–14)", "measured": f"{acc} %",
-                              "met": acc is not None and acc >= 98.0})
+            s.target("measured ≥ 98 % overall (objects 1–14)", overall["measured"][0], 98.0)
         return s
 
     def _lookalike_table(self, s: Summary, records: list[dict], methods: list[str], cases: list[str]) -> None:
@@ -199,13 +197,10 @@ class ProbingBenchmark(Benchmark):
         if only:
             s.metrics["lookalikes_only"] = {m: self._accuracy(records, m, only)[0] for m in ms}
         if "measured" in ms:
-            acc = s.metrics["lookalikes"]["measured"]
-            s.targets.append({"target": "measured ≥ 98 % on the look-alike experiment (5, A, B, 7, C)",
-                              "measured": f"{acc} %", "met": acc is not None and acc >= 98.0})
+            s.target("measured ≥ 98 % on the look-alike experiment (5, A, B, 7, C)",
+                     s.metrics["lookalikes"]["measured"], 98.0)
             if only:
-                acc = s.metrics["lookalikes_only"]["measured"]
-                s.targets.append({"target": "measured ≥ 98 % on the look-alikes A, B, C", "measured": f"{acc} %",
-                                  "met": acc is not None and acc >= 98.0})
+                s.target("measured ≥ 98 % on the look-alikes A, B, C", s.metrics["lookalikes_only"]["measured"], 98.0)
 
     def _user_table(self, s: Summary, records: list[dict], methods: list[str], opts: SweepOptions) -> None:
         truth = user_truth(opts.objects_dir)

@@ -143,10 +143,10 @@ def capture_instance(number: int, seed: int) -> SceneCapture:
     from ..reasoner.perception import perceive
 
     objs = instance_objects(number)
-    lab = _lab()
-    lab.setup(LabScene([o.spec for o in objs], name=f"instance_{number}"), seed=seed)
-    views, background = lab.capture(), lab.capture_background()
-    layout = lab.layout()
+    with _lab() as lab:        # closed after the trial: its renderer holds a GL context
+        lab.setup(LabScene([o.spec for o in objs], name=f"instance_{number}"), seed=seed)
+        views, background = lab.capture(), lab.capture_background()
+        layout = lab.layout()
     by_spec = {o.spec: o.name for o in objs}
     return SceneCapture(views, background, perceive(views, background),
                         [l.spec for l in layout], [by_spec[l.spec] for l in layout],
@@ -259,22 +259,12 @@ def probe_object(spec: str, seed: int, *, name: str | None = None) -> ProbeOutco
     """Lay one object on the table, find it with perception and probe it with its dimension's action."""
     import time
 
-    from ..lab.base import LabScene
-    from ..model import ObjectName, ProbeAction
-    from ..reasoner.perception import perceive
+    from ..reasoner.probing.calibration import probe_alone
 
     t0 = time.perf_counter()
-    lab = _lab()
-    lab.setup(LabScene([spec], name="probe"), seed=seed)
-    found = perceive(lab.capture(), lab.capture_background()).objects
-    if not found:
-        raise ProbeplanError(f"perception found no object on the table for {spec}")
-    obj = max(found, key=lambda o: o.extent[0] * o.extent[1])   # the object, not a stray fragment
-    name = name or obj.name
-    action = ProbeAction.for_dimension(ObjectName.parse(name).dimension)
-    target = obj.probe_target()
-    record = lab.probe(target, action)
-    return ProbeOutcome(name, action.value, target, record, time.perf_counter() - t0)
+    with _lab() as lab:
+        name, target, record = probe_alone(lab, spec, seed, name=name)
+    return ProbeOutcome(name, record.action.value, target, record, time.perf_counter() - t0)
 
 
 def decide_property(trial: Trial, probe: ProbeOutcome) -> tuple[Any, dict]:

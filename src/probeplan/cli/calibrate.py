@@ -13,6 +13,7 @@ from pathlib import Path
 
 import typer
 
+from ..fileio import write_atomically
 from ..model import ProbeplanError
 from . import app
 from .bench import parse_int_list
@@ -70,14 +71,14 @@ def probing_cmd(
     installed = None
     if install:
         installed = Path(str(resources.files("probeplan.reasoner.probing").joinpath(THRESHOLDS_FILE)))
-        installed.write_text(text)
+        write_atomically(installed, text)     # the prober reads this file: never leave half of it
     result = {
         "command": command,
         "seeds": seed_list,
         "objects": [o.index for o in paper_objects()],
         "probes": len(samples),
         "failed_probes": [f.to_dict() for f in failures],
-        "thresholds": {"change_during": round(thresholds.change, 4), "residual": round(thresholds.residual, 4)},
+        "thresholds": cal.fitted_values(thresholds),
         "fit": {k: v.to_dict() for k, v in splits.items()},
         "training_accuracy": acc,
         "files": {"thresholds": str(out / THRESHOLDS_FILE), "features": str(out / "features.csv"),

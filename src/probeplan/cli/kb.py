@@ -13,14 +13,13 @@ Other command modules that touch the knowledge base take the same option::
 from __future__ import annotations
 
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Annotated, Any, Optional
 
 import typer
 
+from ..fileio import write_atomically
 from ..knowledge import ENV_VAR, Entry, KnowledgeBase, Provenance, resolve_kb_path
 from ..model import ObjectName, ProbeplanError
 from . import app
@@ -127,7 +126,7 @@ def export_cmd(file: Annotated[Optional[Path], typer.Argument(
     if file is None or str(file) == "-":
         sys.stdout.write(text)
         return
-    _write_atomically(file, text)
+    _write_export(file, text)
     print(f"exported {len(data['entries'])} entries to {file}", file=sys.stderr)
 
 
@@ -174,18 +173,9 @@ def _read_json(file: Path) -> Any:
             from None
 
 
-def _write_atomically(file: Path, text: str) -> None:
-    # A reader (or a crash) never sees half an export: write a sibling file, then rename it into place.
-    tmp = None
+def _write_export(file: Path, text: str) -> None:
+    # a reader (or a crash) never sees half an export
     try:
-        file.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{file.name}.", dir=file.parent)
-        with os.fdopen(fd, "w", encoding="utf-8") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(tmp, file)
+        write_atomically(file, text)
     except OSError as e:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
         raise ProbeplanError(f"cannot write export file {file}: {e.strerror or e}") from None

@@ -8,18 +8,11 @@ from typing import Optional
 
 import typer
 
+from ..images import save_png
 from ..model import ProbeplanError
 from . import app
 from .bench import bench_app
 from .common import console, emit
-
-
-def _save_png(img, path: Path) -> Path:
-    from PIL import Image
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(img).save(path, optimize=False, compress_level=1)
-    return path
 
 
 def camera_dict(cam) -> dict:
@@ -55,8 +48,8 @@ def scene_cmd(
         background = lab.capture_background()
         wall = time.perf_counter() - t0
         out.mkdir(parents=True, exist_ok=True)
-        images = {v: str(_save_png(views.images[v], out / f"{v}.png")) for v in views.images}
-        bg = {v: str(_save_png(background.images[v], out / f"background_{v}.png")) for v in background.images}
+        images = {v: str(save_png(out / f"{v}.png", views.images[v])) for v in views.images}
+        bg = {v: str(save_png(out / f"background_{v}.png", background.images[v])) for v in background.images}
         result = {
             "scene": lab_scene.name,
             "seed": seed,
@@ -84,9 +77,9 @@ def save_probe(record, out: Path, name: str, spec_name: str) -> dict:
     from ..lab.probing import summarize
 
     out.mkdir(parents=True, exist_ok=True)
-    images = {ph: {v: str(_save_png(img, out / f"{ph}_{v}.png")) for v, img in views.items()}
+    images = {ph: {v: str(save_png(out / f"{ph}_{v}.png", img)) for v, img in views.items()}
               for ph, views in record.images.items()}
-    background = {v: str(_save_png(img, out / f"background_{v}.png")) for v, img in record.background.items()}
+    background = {v: str(save_png(out / f"background_{v}.png", img)) for v, img in record.background.items()}
     series = record.sensing.save(out / "sensing.csv")
     return {
         "object": name,

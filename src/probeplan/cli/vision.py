@@ -124,13 +124,11 @@ def detect_cmd(
         "wall_time_s": round(wall, 3),
     }
     if out is not None:
-        from PIL import Image
+        from ..images import save_png
 
         out.mkdir(parents=True, exist_ok=True)
         for view, img in found.annotated("bb+graph", labels="name").items():
-            path = out / f"annotated_{view}.png"
-            Image.fromarray(img).save(path)
-            result["images"][view] = str(path)
+            result["images"][view] = str(save_png(out / f"annotated_{view}.png", img))
         (out / "detection.json").write_text(dumps(result) + "\n")
 
     def human(r: dict) -> None:

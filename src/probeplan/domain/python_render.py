@@ -15,6 +15,26 @@ from .schema import ActionSchema, Condition, Domain, Fact, PredicateKind, Requir
 _RULE_TEXT = {c.number: c.text for c in CONSTRAINTS}
 
 
+#: The head of ``class Action``: the robot's own state and the helpers that change it. Every action
+#: method follows it; a script written by a model keeps it (``probeplan.llm.script`` adds it when missing).
+ACTION_CLASS_HEADER = '''class Action:
+    """The robot's actions. Each prints what it did, or "Cannot ..." when a precondition fails."""
+
+    def __init__(self, name: str = "UR5"):
+        self.name = name
+        self.robot_handempty = True
+        self.robot_now_holding = False
+
+    def state_handempty(self):
+        self.robot_handempty = True
+        self.robot_now_holding = False
+
+    def state_holding(self, obj):
+        self.robot_handempty = False
+        self.robot_now_holding = obj
+'''
+
+
 def _fact(f: Fact) -> str:
     if f.predicate == "handempty":
         expr = "self.robot_handempty"
@@ -113,23 +133,8 @@ def render_domain(domain: Domain) -> str:
         "    in_bin_objects: list",
         "",
         "",
-        "class Action:",
-        '    """The robot\'s actions. Each prints what it did, or "Cannot ..." when a precondition fails."""',
-        "",
-        '    def __init__(self, name: str = "UR5"):',
-        "        self.name = name",
-        "        self.robot_handempty = True",
-        "        self.robot_now_holding = False",
-        "",
-        "    def state_handempty(self):",
-        "        self.robot_handempty = True",
-        "        self.robot_now_holding = False",
-        "",
-        "    def state_holding(self, obj):",
-        "        self.robot_handempty = False",
-        "        self.robot_now_holding = obj",
-        "",
     ]
+    lines += ACTION_CLASS_HEADER.splitlines() + [""]
     for a in domain.actions:
         lines += _action_source(a)
     return "\n".join(lines).rstrip() + "\n"

@@ -15,6 +15,9 @@ from ..domain.schema import Domain, PredicateKind
 from ..model import ProbeplanError, Property, SceneObject, Task
 from .goal_table import GoalRow, GoalTable
 
+#: The comment that opens the initial state in a paper-style script (other stages find the state by it).
+INIT_HEADER = "# Object Initial State"
+
 _PACK_ALL = re.compile(r"^(please )?pack (all|every)( of)?( the)? (objects?|items?|things)( in(to)? the (box|bin))?$")
 
 
@@ -49,10 +52,10 @@ class Instance:
     def initial_state_python(self) -> str:
         """The objects as paper-style ``Object(...)`` instantiations."""
         props = [p for p in self.domain.predicates if p.kind is PredicateKind.PROPERTY]
-        lines = ["# Object Initial State"]
+        lines = [INIT_HEADER]
         for i, o in enumerate(self.objects):
             fields = [f"index={i}", f'name="{o.name}"', f'color="{o.color}"',
-                      f'shape="{o.dimension.value}_{o.shape}"', 'object_type="obj"']
+                      f'shape="{o.shape_field}"', 'object_type="obj"']
             # in_bin is always spelled out; the other states only when they differ from their default, False
             fields += [f"{pred}={value}" for pred, value in self.initial[o.name].items()
                        if pred == "in_bin" or value]

@@ -16,11 +16,10 @@ reports the recorded token counts when they are there.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from datetime import datetime, timezone
 from pathlib import Path
 
+from ..fileio import write_atomically
 from ..model import ProbeplanError
 from .chat import ChatModel, Completion, Message
 from .templates import PROMPT_VERSION
@@ -47,23 +46,6 @@ def load_cassette(path: Path) -> dict:
             isinstance(v, list) and all(isinstance(a, str) for a in v) for v in responses.values()):
         raise ProbeplanError(f"cassette {path}: 'responses' must map each stage to a list of answer strings")
     return data
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` so a reader never sees a half-written file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 class ReplayChat(ChatModel):

@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Sequence
 
 from ..model import (
-    ELASTIC_PROPERTY, PROPERTY_MEANINGS, SHAPES, Dimension, Primitive, Property, SceneObject, active_constraints,
+    PROPERTY_MEANINGS, SHAPES, Dimension, Primitive, Property, SceneObject, active_constraints,
 )
 from .templates import definitions
 
@@ -43,18 +43,8 @@ def primitive_definitions() -> str:
     return "\n".join(f"- {p.value}: {d[p.value]}" for p in Primitive)
 
 
-def possible_properties(dim: Dimension) -> list[Property]:
-    """The answers that do not contradict the dimension: rigid, its elastic property, plastic."""
-    return [Property.RIGID, ELASTIC_PROPERTY[dim], Property.PLASTIC]
-
-
 def quoted_list(props: Sequence[Property]) -> str:
     return ", ".join(f"'{p.value}'" for p in props)
-
-
-def shape_of(obj: SceneObject) -> str:
-    """The paper's shape field: dimension and shape, e.g. ``3D_cuboid``."""
-    return f"{obj.dimension.value}_{obj.shape}"
 
 
 def object_predicate_lines(objects: Sequence[SceneObject]) -> str:
@@ -68,7 +58,7 @@ def object_records(objects: Sequence[SceneObject]) -> str:
     lines = []
     for i, o in enumerate(objects):
         preds = sorted(p.value for p in o.properties)
-        lines.append(f"{i}: {{'name': '{o.name}', 'shape': '{shape_of(o)}', 'color': '{o.color}', "
+        lines.append(f"{i}: {{'name': '{o.name}', 'shape': '{o.shape_field}', 'color': '{o.color}', "
                      f"'predicates': {preds}, 'init_pose': 'out_box'}}")
     return "\n".join(lines)
 

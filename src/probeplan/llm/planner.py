@@ -20,7 +20,7 @@ import time
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
-from ..instance.goal_table import parse_goal_table as read_goal_table
+from ..instance import goal_table
 from ..model import Plan, Primitive, ProbeplanError, Step
 from ..planning.base import Planner, PlanningProblem, PlanResult, planners
 from .chat import ChatModel
@@ -96,7 +96,7 @@ class LLMPlanner(Planner):
         if self.domain == "llm":
             writer.write_domain()
             writer.write_instance()
-            instance = replace(problem.instance, goal=read_goal_table(writer.goal_table))
+            instance = replace(problem.instance, goal=goal_table.parse_goal_table(writer.goal_table))
             problem = replace(problem, instance=instance,
                               domain_python=writer.object_src + "\n\n\n" + writer.action_src + "\n")
         else:

@@ -21,29 +21,17 @@ import textwrap
 from dataclasses import dataclass
 from typing import Sequence
 
+from ..domain.python_render import ACTION_CLASS_HEADER
+from ..instance.describe import INIT_HEADER
 from ..model import Primitive, Property, SceneObject
 from .parsing import ParseFailure, main_block, source_of
 
-INIT_HEADER = "# Object Initial State"
 BASE_FIELDS = ("index", "name", "color", "shape", "object_type", "in_bin")
 ACTION_METHODS = tuple(p.value for p in Primitive)
 ACTION_HELPERS = ("__init__", "state_handempty", "state_holding")
 
 #: The part of class Action every answer must keep; used when a model answers with the methods only.
-ACTION_SKELETON = '''class Action:
-    def __init__(self, name: str = "robot"):
-        self.name = name
-        self.robot_handempty = True
-        self.robot_now_holding = False
-
-    def state_handempty(self):
-        self.robot_handempty = True
-        self.robot_now_holding = False
-
-    def state_holding(self, obj):
-        self.robot_handempty = False
-        self.robot_now_holding = obj
-'''
+ACTION_SKELETON = ACTION_CLASS_HEADER
 
 
 def _class(tree: ast.Module, name: str) -> ast.ClassDef | None:

@@ -27,12 +27,11 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
-import numpy as np
-
+from ..images import save_png
 from ..knowledge import Entry, KnowledgeBase, Provenance
 from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, Views
 from ..model import (
-    ELASTIC_PROPERTY, Dimension, ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task,
+    ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task, possible_properties,
 )
 from .namers import Namer, NamedObject
 from .perception import DetectedObject, Perception, perceive
@@ -47,11 +46,6 @@ PROBE_RETRIES = 2
 
 #: ``progress(description, done, total)``: called as the reasoner works through the objects.
 Progress = Callable[[str, int, int], None]
-
-
-def possible_properties(dim: Dimension) -> tuple[Property, ...]:
-    """What an object of this dimension can be: rigid, the dimension's elastic property, or plastic."""
-    return (Property.RIGID, ELASTIC_PROPERTY[dim], Property.PLASTIC)
 
 
 @dataclass
@@ -110,17 +104,6 @@ class Reasoning:
 
     def task(self, instruction: str) -> Task:
         return Task([o.scene_object() for o in self.objects], instruction)
-
-
-def save_png(path: Path, image: np.ndarray) -> Path:
-    """Write an RGB image as PNG (fast compression: these are evidence, not archives)."""
-    import cv2
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    rgb = np.ascontiguousarray(image[..., :3])
-    if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_PNG_COMPRESSION, 3]):
-        raise ProbeplanError(f"cannot write image {path}")
-    return path
 
 
 def save_probe(record: ProbeRecord, directory: Path) -> ProbeFiles:

@@ -12,6 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from ..instance.describe import INIT_HEADER
 from ..model import CONSTRAINTS, PROPERTY_MEANINGS, Property
 from .blocks import Block, Bullets, Code, Columns, Details, Figure, Figures, Heading, Nav, Para, Table
 
@@ -315,10 +316,10 @@ def _domain(run: dict) -> list[Block]:
     blocks += [Para("The goal the plan must reach (– means: not required):")]
     blocks += [table] if table else [Code(goal)]
     script = _read(f.get("script"))
-    init = script.split("# Object Initial State", 1)[1].split('if __name__', 1)[0] if "# Object Initial State" in script else ""
+    init = script.split(INIT_HEADER, 1)[1].split('if __name__', 1)[0] if INIT_HEADER in script else ""
     if init.strip():
         blocks += [Details("the initial state (every object outside the bin)",
-                           [Code("# Object Initial State\n" + init.strip(), "python")])]
+                           [Code(INIT_HEADER + "\n" + init.strip(), "python")])]
     return blocks
 
 

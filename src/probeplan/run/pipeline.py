@@ -20,7 +20,8 @@ from ..model import ProbeplanError, optimal_plan_length
 from ..reasoner.namers import namers
 from ..reasoner.perception.detectors import resolve_detector
 from ..reasoner.probing import probers
-from ..reasoner.reasoner import PropertyReasoner, Reasoning, save_png
+from ..images import save_png
+from ..reasoner.reasoner import PropertyReasoner, Reasoning
 from .options import RunOptions
 from .planning import PlanningOutcome, plan_with_replanning, save_plan
 from .progress import Progress

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from ...instance.goal_table import parse_goal_table as read_goal_table
+from ...instance import goal_table
 from ...model import DEFAULT_INSTRUCTION, ProbeplanError, SceneObject
 from ..chat import ChatModel
 from ..context import object_records
@@ -19,7 +19,7 @@ def parse_goal(text: str, names: Sequence[str]) -> str:
     """The goal table of an answer: it lists exactly ``names`` and the validator can read every cell."""
     table = parse_goal_table(text, names).to_markdown()
     try:
-        read_goal_table(table)
+        goal_table.parse_goal_table(table)
     except ProbeplanError as e:
         raise ParseFailure(str(e)) from None
     return table

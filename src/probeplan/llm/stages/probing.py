@@ -15,9 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Mapping, Sequence
 
-from ...model import ELASTIC_PROPERTY, ObjectName, ProbeAction, ProbeplanError, Property
+from ...model import ELASTIC_PROPERTY, ObjectName, ProbeAction, ProbeplanError, Property, possible_properties
 from ..chat import ChatModel, ImageLike
-from ..context import irreversibility_note, possible_properties, property_definitions, quoted_list
+from ..context import irreversibility_note, property_definitions, quoted_list
 from ..conversation import DEFAULT_CORRECTIONS, Conversation, free_text
 from ..labeler import object_label
 from ..parsing import parse_property, section

@@ -146,19 +146,31 @@ def accuracy(samples: list[Sample], thresholds: Thresholds) -> dict:
 # ------------------------------------------------------------------------------------------------ probing
 
 
-def probe_paper_object(spec: str, name: str, seed: int):
-    """Lay the object alone on the table, find it with perception, probe it with its dimension's action."""
-    from ...lab import LabScene, labs
+def probe_alone(lab, spec: str, seed: int, *, name: str | None = None, scene: str = "probe"):
+    """Lay ``spec`` alone on the table of ``lab``, find it with perception and probe it, as the pipeline does.
+
+    The action is that of the dimension in ``name`` (a paper object's name),
+    or else in the name perception gave it. Returns ``(name, target, record)``.
+    """
+    from ...lab import LabScene
     from ..perception import perceive
 
+    lab.setup(LabScene([spec], name=scene), seed=seed)
+    found = perceive(lab.capture(), lab.capture_background()).objects
+    if not found:
+        raise ProbeplanError(f"{scene}: perception found no object on the table for {spec} (seed {seed})")
+    obj = max(found, key=lambda o: o.extent[0] * o.extent[1])   # the object, not a stray fragment
+    name = name or obj.name
+    target = obj.probe_target()
+    return name, target, lab.probe(target, ProbeAction.for_dimension(ObjectName.parse(name).dimension))
+
+
+def probe_paper_object(spec: str, name: str, seed: int):
+    """Lay the object alone on the table, find it with perception, probe it with its dimension's action."""
+    from ...lab import labs
+
     with labs.create("mujoco") as lab:
-        lab.setup(LabScene([spec], name="calibration"), seed=seed)
-        found = perceive(lab.capture(), lab.capture_background()).objects
-        if not found:
-            raise ProbeplanError(f"calibration: perception found no object on the table for {spec} (seed {seed})")
-        obj = max(found, key=lambda o: o.extent[0] * o.extent[1])
-        action = ProbeAction.for_dimension(ObjectName.parse(name).dimension)
-        return lab.probe(obj.probe_target(), action)
+        return probe_alone(lab, spec, seed, name=name, scene="calibration")[2]
 
 
 @dataclass
@@ -224,6 +236,11 @@ def collect(seeds: list[int], workers: int = 1,
 # ------------------------------------------------------------------------------------------------ writing
 
 
+def fitted_values(thresholds: Thresholds) -> dict[str, float]:
+    """The two thresholds as written to ``thresholds.yaml`` and reported: rounded to four decimals."""
+    return {"change_during": round(thresholds.change, 4), "residual": round(thresholds.residual, 4)}
+
+
 def thresholds_text(thresholds: Thresholds, splits: dict[str, Split], command: str, seeds: list[int],
                     failures: list[Failure] = ()) -> str:
     """``thresholds.yaml``: the two thresholds, how they were fitted, and a header saying by what command."""
@@ -239,7 +256,7 @@ def thresholds_text(thresholds: Thresholds, splits: dict[str, Split], command: s
     for f in failures:
         header += f"# Not fitted (the lab failed): object {f.index} seed {f.seed}: {f.error}\n"
     body = {
-        "thresholds": {"change_during": round(thresholds.change, 4), "residual": round(thresholds.residual, 4)},
+        "thresholds": fitted_values(thresholds),
         "fit": {k: v.to_dict() for k, v in splits.items()},
     }
     return header + yaml.safe_dump(body, sort_keys=False, allow_unicode=True)
