@@ -237,7 +237,8 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
     (["bench", "planning", "--out", "X", "--instances", "a"], "is not a number"),
     (["bench", "planning", "--out", "X", "--methods", "llm"], "ask a language model"),
     (["bench", "planning", "--out", "X", "--llm", "replay:/nonexistent/dir"], "does not exist"),
-    (["bench", "naming", "--out", "X", "--objects", "1,2"], "--objects is an option of bench probing"),
+    (["bench", "naming", "--out", "X", "--objects", "1,2"], "bench naming: No such option: --objects"),
+    (["bench", "probing", "--out", "X", "--instances", "1"], "bench probing: No such option: --instances"),
 ])
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
     args = [str(tmp_path / "out") if a == "X" else a for a in args]

@@ -12,12 +12,15 @@ import sys
 import typer
 
 from ..model import ProbeplanError
+from . import conventions
+
+conventions.install()
 
 app = typer.Typer(
     name="probeplan",
     help="Learn the physical properties of unseen objects by acting on them, then plan with them.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     pretty_exceptions_enable=False,
 )
 
@@ -39,13 +42,42 @@ from . import vision as _vision  # noqa: E402,F401
 from . import calibrate as _calibrate  # noqa: E402,F401
 
 
+def _click_exception(name: str) -> type[BaseException]:
+    """The click exception class ``name`` that typer raises (typer may vendor its own copy of click)."""
+    return next(c for c in typer.BadParameter.__mro__ if c.__name__ == name)
+
+
+def usage_error_line(error: BaseException) -> str:
+    """A usage error as one line: the command it concerns, what is wrong, and where the help is."""
+    ctx = getattr(error, "ctx", None)
+    message = " ".join(str(error.format_message()).split())          # type: ignore[attr-defined]
+    if ctx is None:
+        return f"probeplan: error: {message}"
+    command = ctx.command_path
+    where = command.partition(" ")[2]
+    return f"probeplan: error: {where + ': ' if where else ''}{message} (see '{command} --help')"
+
+
 def main() -> None:
-    """Entry point: user errors become one line on stderr and exit code 2, never a traceback."""
+    """Entry point: user errors and usage errors become one line on stderr and exit code 2, never a traceback."""
+    click_exception = _click_exception("ClickException")
     try:
-        app()
+        code = app(standalone_mode=False)
     except ProbeplanError as e:
         print(f"probeplan: error: {e}", file=sys.stderr)
         sys.exit(2)
     except KeyboardInterrupt:
         print("probeplan: interrupted", file=sys.stderr)
         sys.exit(130)
+    except click_exception as e:
+        if type(e).__name__ == "NoArgsIsHelpError":                      # a group given no command: its help
+            e.show()                                                     # type: ignore[attr-defined]
+        else:
+            print(usage_error_line(e), file=sys.stderr)
+        sys.exit(e.exit_code)                                            # type: ignore[attr-defined]
+    except RuntimeError as e:                                            # click's Abort (an unanswered prompt)
+        if type(e).__name__ != "Abort":
+            raise
+        print("probeplan: aborted", file=sys.stderr)
+        sys.exit(1)
+    sys.exit(code if isinstance(code, int) else 0)

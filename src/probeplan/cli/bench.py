@@ -7,10 +7,11 @@ add their own speed and memory benchmarks to :data:`bench_app` from their module
 
 from __future__ import annotations
 
+import inspect
 import shlex
 import sys
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated, Optional, get_type_hints
 
 import typer
 
@@ -20,7 +21,7 @@ from . import app
 bench_app = typer.Typer(help="Benchmarks: speed, memory and the paper's evaluation.", no_args_is_help=True)
 app.add_typer(bench_app, name="bench")
 
-TrialsOpt = Annotated[int, typer.Option("--trials", "-T", min=1, help="Trials per case (the paper used 10).")]
+TrialsOpt = Annotated[int, typer.Option("--trials", "-T", metavar="N", min=1, help="Trials per case (the paper used 10).")]
 InstancesOpt = Annotated[Optional[str], typer.Option(
     "--instances", metavar="LIST", help="Paper instances, e.g. 1-5,9 (default: all 38).")]
 MethodsOpt = Annotated[Optional[str], typer.Option(
@@ -28,8 +29,8 @@ MethodsOpt = Annotated[Optional[str], typer.Option(
     help="Comma-separated methods (default: the offline ones, plus the language-model ones when --llm is given).")]
 LlmOpt = Annotated[str, typer.Option(
     "--llm", metavar="SPEC", help="offline, openai:MODEL, record:DIR[=openai:MODEL] or replay:DIR (one cassette per trial).")]
-SeedOpt = Annotated[int, typer.Option("--seed", min=0, help="Master seed; every trial's seed derives from it.")]
-WorkersOpt = Annotated[Optional[int], typer.Option("--workers", "-w", min=1, help="Parallel workers (default: one per core).")]
+SeedOpt = Annotated[int, typer.Option("--seed", metavar="S", min=0, help="Master seed; every trial's seed derives from it.")]
+WorkersOpt = Annotated[Optional[int], typer.Option("--workers", "-w", metavar="N", min=1, help="Parallel workers (default: one per core).")]
 ExecutorOpt = Annotated[str, typer.Option("--executor", metavar="local|ray", help="Where trials run.")]
 AddressOpt = Annotated[Optional[str], typer.Option(
     "--address", metavar="ADDR", help="Ray cluster address (with --executor ray; default: start Ray on this machine).")]
@@ -37,7 +38,7 @@ OutOpt = Annotated[Path, typer.Option("--out", "-o", metavar="DIR", help="Output
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON on stdout.")]
 ObjectsOpt = Annotated[Optional[str], typer.Option(
     "--objects", metavar="DIR|LIST",
-    help="probing: a directory of object spec files, or paper object indices, e.g. 1,5,A (default: 1–14 and the look-alikes).")]
+    help="A directory of object spec files, or paper object indices, e.g. 1,5,A (default: 1–14 and the look-alikes).")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bars.")]
 
 
@@ -84,8 +85,8 @@ def _show(summary: dict) -> None:
                       f"{b['failed']} failed), trial time {b['trial_time_s']:.1f} s")
         for line in b.get("metrics", {}).get("headline", []):
             console.print(f"  {line}")
-    console.print(f"report: {Path(summary['out_dir']) / 'report.md'} (wall time {summary['wall_s']:.1f} s)")
-    print(Path(summary["out_dir"]) / "report.md")
+    console.print(f"wall time {summary['wall_s']:.1f} s")
+    print(f"report: {Path(summary['out_dir']) / 'report.md'}")
 
 
 def _run(names: list[str], *, trials: int, instances: str | None, methods: str | None, llm: str, seed: int,
@@ -117,13 +118,12 @@ def _run(names: list[str], *, trials: int, instances: str | None, methods: str |
         raise typer.Exit(1)
 
 
-def _register(name: str, doc: str, *, with_objects: bool = False) -> None:
+def _register(name: str, doc: str, *, instances: bool = True, objects: bool = False) -> None:
+    """Add ``bench NAME``, showing only the options that apply to it (--instances, --objects)."""
     def command(out: OutOpt, trials: TrialsOpt = 10, instances: InstancesOpt = None, methods: MethodsOpt = None,
                 llm: LlmOpt = "offline", seed: SeedOpt = 0, workers: WorkersOpt = None,
                 executor: ExecutorOpt = "local", address: AddressOpt = None, objects: ObjectsOpt = None,
                 as_json: JsonOpt = False, quiet: QuietOpt = False) -> None:
-        if objects and not with_objects:
-            raise ProbeplanError(f"--objects is an option of bench probing and bench all, not bench {name}")
         from ..bench.benchmark import ALL_ORDER
 
         names = list(ALL_ORDER) if name == "all" else [name]
@@ -131,6 +131,11 @@ def _register(name: str, doc: str, *, with_objects: bool = False) -> None:
              executor=executor, address=address, out=out, as_json=as_json, objects=objects, quiet=quiet,
              skip_unavailable=name == "all")
 
+    signature = inspect.signature(command)
+    hints = get_type_hints(command, include_extras=True)
+    dropped = {option for option, shown in (("instances", instances), ("objects", objects)) if not shown}
+    command.__signature__ = signature.replace(parameters=[  # type: ignore[attr-defined]
+        p.replace(annotation=hints[p.name]) for p in signature.parameters.values() if p.name not in dropped])
     command.__doc__ = doc
     bench_app.command(name)(command)
 
@@ -138,5 +143,6 @@ def _register(name: str, doc: str, *, with_objects: bool = False) -> None:
 _register("planning", "Fig. 9a: planning success after 0–5 replans (Case I, overall) and Case II, per planner.")
 _register("detection", "Table 1b: detection success, missing and hallucinated objects per input variant.")
 _register("naming", "Table 1a: naming accuracy (dimension, shape, both) per paper object.")
-_register("probing", "Table 1c and Fig. 8: property-probing accuracy per object and method.", with_objects=True)
-_register("all", "Every benchmark above, into one report.", with_objects=True)
+_register("probing", "Table 1c and Fig. 8: property-probing accuracy per object and method.", instances=False,
+          objects=True)
+_register("all", "Every benchmark above, into one report.", objects=True)

@@ -28,7 +28,7 @@ def probing_cmd(
     out: Path = typer.Option(..., "--out", "-o", metavar="DIR",
                              help="Directory for thresholds.yaml, features.csv and calibration.json."),
     seeds: str = typer.Option("1-10", "--seeds", metavar="LIST", help="Scene seeds, e.g. 1-10 or 1,4,9."),
-    workers: int = typer.Option(1, "--workers", "-w", min=1, help="Parallel probes (each its own process)."),
+    workers: int = typer.Option(1, "--workers", "-w", metavar="N", min=1, help="Parallel probes (each its own process)."),
     install: bool = typer.Option(False, "--install",
                                  help="Also replace the thresholds bundled with the package by the new ones."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),

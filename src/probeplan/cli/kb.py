@@ -74,7 +74,7 @@ def list_cmd(kb: KbOption = None, as_json: JsonOption = False) -> None:
 
 
 @kb_app.command("show")
-def show_cmd(name: Annotated[str, typer.Argument(help="Object name, e.g. red_3D_cuboid.")],
+def show_cmd(name: Annotated[str, typer.Argument(metavar="NAME", help="Object name, e.g. red_3D_cuboid.")],
              kb: KbOption = None, as_json: JsonOption = False) -> None:
     """Show one object's entry (a duplicate name such as red_3D_cuboid_2 shows red_3D_cuboid)."""
     with open_kb(kb) as base:
@@ -86,12 +86,12 @@ def show_cmd(name: Annotated[str, typer.Argument(help="Object name, e.g. red_3D_
 
 @kb_app.command("add")
 def add_cmd(
-    name: Annotated[str, typer.Argument(help="Object name, e.g. red_3D_cuboid.")],
+    name: Annotated[str, typer.Argument(metavar="NAME", help="Object name, e.g. red_3D_cuboid.")],
     properties: Annotated[Optional[list[str]], typer.Option(
         "--property", "-p", metavar="PROPERTY", help="A property such as is_plastic; repeat for more.")] = None,
     evidence: Annotated[Optional[str], typer.Option(
         "--evidence", metavar="JSON", help='Evidence as a JSON object, e.g. \'{"note": "seen bending"}\'.')] = None,
-    provenance: Annotated[str, typer.Option(help="probed, manual or imported.")] = Provenance.MANUAL.value,
+    provenance: Annotated[str, typer.Option(metavar="probed|manual|imported", help="Where the entry comes from.")] = Provenance.MANUAL.value,
     kb: KbOption = None,
     as_json: JsonOption = False,
 ) -> None:
@@ -105,7 +105,7 @@ def add_cmd(
 
 
 @kb_app.command("forget")
-def forget_cmd(name: Annotated[str, typer.Argument(help="Object name, e.g. red_3D_cuboid.")],
+def forget_cmd(name: Annotated[str, typer.Argument(metavar="NAME", help="Object name, e.g. red_3D_cuboid.")],
                kb: KbOption = None, as_json: JsonOption = False) -> None:
     """Remove an object from the knowledge base."""
     with open_kb(kb) as base:
@@ -117,7 +117,7 @@ def forget_cmd(name: Annotated[str, typer.Argument(help="Object name, e.g. red_3
 
 @kb_app.command("export")
 def export_cmd(file: Annotated[Optional[Path], typer.Argument(
-                   help="Where to write the JSON export; standard output when omitted or '-'.")] = None,
+                   metavar="FILE", help="Where to write the JSON export; standard output when omitted or '-'.")] = None,
                kb: KbOption = None) -> None:
     """Write every entry as JSON: {"format": "probeplan-kb/1", "entries": [...]}."""
     with open_kb(kb) as base:
@@ -132,7 +132,7 @@ def export_cmd(file: Annotated[Optional[Path], typer.Argument(
 
 @kb_app.command("import")
 def import_cmd(
-    file: Annotated[Path, typer.Argument(help="A JSON export file; '-' reads standard input.")],
+    file: Annotated[Path, typer.Argument(metavar="FILE", help="A JSON export file; '-' reads standard input.")],
     replace: Annotated[bool, typer.Option(
         "--replace", help="Make the knowledge base hold exactly the file's entries.")] = False,
     kb: KbOption = None,

@@ -30,10 +30,10 @@ def _scene_arg(instance: Optional[int], scene: Optional[Path]):
 
 @app.command("scene")
 def scene_cmd(
-    instance: Optional[int] = typer.Option(None, "--instance", help="Paper instance 1-38."),
-    scene: Optional[Path] = typer.Option(None, "--scene", help="Scene YAML listing spec names or spec paths."),
-    out: Path = typer.Option(..., "--out", help="Directory for top.png, side.png, the empty-table images and scene.json."),
-    seed: int = typer.Option(0, "--seed", help="Seed of layout, lighting and camera jitter."),
+    instance: Optional[int] = typer.Option(None, "--instance", metavar="N", help="Paper instance 1-38."),
+    scene: Optional[Path] = typer.Option(None, "--scene", metavar="FILE", help="Scene YAML listing spec names or spec paths."),
+    out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Directory for top.png, side.png, the empty-table images and scene.json."),
+    seed: int = typer.Option(0, "--seed", metavar="S", help="Seed of layout, lighting and camera jitter."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
     """Lay a scene out on the table and capture it from the top and side cameras."""
@@ -109,11 +109,11 @@ def _probe_action(action: str, spec):
 
 @app.command("probe")
 def probe_cmd(
-    obj: Optional[str] = typer.Option(None, "--object", help="Spec name (paper_05, lookalike_A) or an unambiguous paper object name."),
-    spec_file: Optional[Path] = typer.Option(None, "--spec", help="Object spec YAML file."),
-    action: str = typer.Option("auto", "--action", help="auto (by the object's dimension), bend, fold or push."),
-    seed: int = typer.Option(0, "--seed", help="Seed of placement, lighting and camera jitter at the station."),
-    out: Path = typer.Option(..., "--out", help="Directory for the images, sensing.csv and probe.json."),
+    obj: Optional[str] = typer.Option(None, "--object", metavar="NAME", help="Spec name (paper_05, lookalike_A) or an unambiguous paper object name."),
+    spec_file: Optional[Path] = typer.Option(None, "--spec", metavar="FILE", help="Object spec YAML file."),
+    action: str = typer.Option("auto", "--action", metavar="auto|bend|fold|push", help="auto (by the object's dimension), bend, fold or push."),
+    seed: int = typer.Option(0, "--seed", metavar="S", help="Seed of placement, lighting and camera jitter at the station."),
+    out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Directory for the images, sensing.csv and probe.json."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
     """Probe one object at the probing station: deform, recover, and capture before / during / after."""
@@ -140,10 +140,10 @@ def probe_cmd(
 
 @bench_app.command("lab")
 def bench_lab(
-    trials: int = typer.Option(1, "--trials", help="Probes per object."),
-    objects: str = typer.Option("all", "--objects", help="Comma-separated spec names, or 'all' for the bundled library."),
-    instance: int = typer.Option(8, "--instance", help="Paper instance for the scene timing (8 has 7 objects)."),
-    out: Optional[Path] = typer.Option(None, "--out", help="Directory for bench_lab.json."),
+    trials: int = typer.Option(1, "--trials", "-T", metavar="N", min=1, help="Probes per object."),
+    objects: str = typer.Option("all", "--objects", metavar="LIST", help="Comma-separated spec names, or 'all' for the bundled library."),
+    instance: int = typer.Option(8, "--instance", metavar="N", help="Paper instance for the scene timing (8 has 7 objects)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR", help="Directory for bench_lab.json."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
     """Time probes (all captures) and a 7-object scene (composed, both views rendered); report peak memory."""

@@ -65,7 +65,7 @@ def plan_cmd(
         "--planner", metavar="NAME", show_default=False,
         help="Planner to use (default: fast-downward-opt).")] = None,
     out: Annotated[Optional[Path], typer.Option(
-        "--out", metavar="DIR", show_default=False,
+        "--out", "-o", metavar="DIR", show_default=False,
         help="Write plan.py (the paper-style script), goal.md, plan.txt, domain.pddl and problem.pddl here.")] = None,
     timeout: TimeoutOption = 10.0,
     domain: Annotated[str, typer.Option(
@@ -176,7 +176,7 @@ def validate_cmd(
 
 @app.command("export-pddl")
 def export_pddl_cmd(
-    out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Directory for domain.pddl and problem.pddl.")],
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR", help="Directory for domain.pddl and problem.pddl.")],
     instance: InstanceOption = None,
     scene: SceneOption = None,
     as_json: JsonOption = False,
@@ -210,8 +210,8 @@ def _sizes(text: str) -> list[int]:
 
 @bench_app.command("planner")
 def bench_planner_cmd(
-    sizes: Annotated[str, typer.Option("--sizes", help="Scene sizes (objects), comma-separated.")] = "10,100,1000",
-    repeat: Annotated[int, typer.Option("--repeat", min=1, help="Runs per size; the median is reported.")] = 3,
+    sizes: Annotated[str, typer.Option("--sizes", metavar="LIST", help="Scene sizes (objects), comma-separated.")] = "10,100,1000",
+    repeat: Annotated[int, typer.Option("--repeat", metavar="N", min=1, help="Runs per size; the median is reported.")] = 3,
     planner: Annotated[str, typer.Option("--planner", metavar="NAME", help="Planner to time.")] = "fast-downward-opt",
     validate: Annotated[bool, typer.Option(
         "--validate", help="Also time both validators on each plan (not part of plan time).")] = False,

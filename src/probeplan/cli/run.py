@@ -53,7 +53,7 @@ def _show(d: dict) -> None:
 
 @app.command("run")
 def run_cmd(
-    out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Directory for the report, images and plan.")],
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR", help="Directory for the report, images and plan.")],
     instance: InstanceOption = None,
     scene: SceneOption = None,
     seed: SeedOption = 0,
@@ -93,9 +93,9 @@ def run_cmd(
 
 @bench_app.command("run")
 def bench_run_cmd(
-    out: Annotated[Path, typer.Option("--out", metavar="DIR", help="Where the runs and bench.json are written.")],
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR", help="Where the runs and bench.json are written.")],
     instance: Annotated[int, typer.Option("--instance", metavar="N", min=1, max=38, help="Paper instance to run.")] = 15,
-    repeats: Annotated[int, typer.Option("--repeats", "-r", min=1, help="Timed runs of each kind.")] = 3,
+    repeats: Annotated[int, typer.Option("--repeats", "-r", metavar="N", min=1, help="Timed runs of each kind.")] = 3,
     seed: SeedOption = 0,
     as_json: Annotated[bool, typer.Option("--json", help="Print the figures as JSON on stdout.")] = False,
 ) -> None:

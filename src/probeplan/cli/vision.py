@@ -94,15 +94,15 @@ def _capture(views_dir: Optional[Path], instance: Optional[int], scene: Optional
 @app.command("detect")
 def detect_cmd(
     views_dir: Optional[Path] = typer.Option(None, "--views", metavar="DIR", help="A capture written by probeplan scene."),
-    instance: Optional[int] = typer.Option(None, "--instance", help="Paper instance 1-38 (captured in the lab)."),
-    scene: Optional[Path] = typer.Option(None, "--scene", help="Scene YAML (captured in the lab)."),
-    seed: int = typer.Option(0, "--seed", help="Lab seed for --instance / --scene."),
+    instance: Optional[int] = typer.Option(None, "--instance", metavar="N", help="Paper instance 1-38 (captured in the lab)."),
+    scene: Optional[Path] = typer.Option(None, "--scene", metavar="FILE", help="Scene YAML (captured in the lab)."),
+    seed: int = typer.Option(0, "--seed", metavar="S", help="Lab seed for --instance / --scene."),
     detector: DetectorOpt = "classical",
     detector_weights: DetectorWeightsOpt = None,
     box_threshold: BoxThresholdOpt = None,
     text_threshold: TextThresholdOpt = None,
     prompt_words: PromptWordsOpt = None,
-    out: Optional[Path] = typer.Option(None, "--out", metavar="DIR", help="Write the annotated views and detection.json here."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR", help="Write the annotated views and detection.json here."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
     """Find, measure and name the objects of one capture with the chosen detector."""
@@ -141,10 +141,10 @@ def detect_cmd(
 
 @app.command("label")
 def label_cmd(
-    image: Path = typer.Argument(..., help="Image of one object (PNG, JPEG, …)."),
+    image: Path = typer.Argument(..., metavar="IMAGE", help="Image of one object (PNG, JPEG, …)."),
     vit_weights: VitWeightsOpt = None,
-    name: Optional[str] = typer.Option(None, "--name", help="The object's name: the label when no ViT is configured."),
-    top: int = typer.Option(5, "--top", min=1, help="How many classes to list."),
+    name: Optional[str] = typer.Option(None, "--name", metavar="NAME", help="The object's name: the label when no ViT is configured."),
+    top: int = typer.Option(5, "--top", metavar="N", min=1, help="How many classes to list."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
     """Label an object image as the image+name probing variant does: a local ViT, else the given name."""
