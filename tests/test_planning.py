@@ -9,7 +9,7 @@ from probeplan.domain import build_problem
 from probeplan.model import Plan, Primitive, ProbeplanError, Property, SceneObject, Step, Task, optimal_plan_length
 from probeplan.planning import (
     CASE_CONSTRAINT_VIOLATED, CASE_GOAL_NOT_REACHED, Planner, PlanningProblem, PlanResult, assemble_script,
-    create_planner, expand_plan, plan_task, planners, replan_loop, representative_task,
+    PlanningConfig, create_planner, expand_plan, planners, replan_loop, representative_task, solve,
 )
 from probeplan.planning.benchmark import synthetic_task
 from probeplan.validation import validate_pddl_plan
@@ -24,11 +24,11 @@ def optimal():
 
 @pytest.mark.parametrize("number", list(dataset.INSTANCE_NUMBERS))
 def test_every_paper_instance_plans_valid_and_optimal_and_its_script_succeeds(number):
-    report = plan_task(dataset.instance_task(number))
-    assert report.pddl.valid, report.pddl.reason
-    assert report.script.success, report.script.exe
+    report = solve(dataset.instance_task(number), PlanningConfig(check_pddl=True))
+    assert report.pddl_verdict.valid, report.pddl_verdict.reason
+    assert report.verdict.success, report.verdict.exe
     assert len(report.result.plan) == optimal_plan_length(report.problem.task.objects)
-    assert report.valid and report.optimal
+    assert report.valid and report.optimal and report.loop.replans == 0
     data = report.to_dict()
     assert {"objects", "plan", "valid", "optimal", "planner", "warnings", "time_s", "python_script"} <= set(data)
     assert data["planner"] == "fast-downward-opt"
@@ -83,7 +83,7 @@ def test_reduced_and_full_search_find_plans_of_the_same_length(size):
 
 
 def test_many_objects_plan_valid_and_optimal():
-    report = plan_task(synthetic_task(60))
+    report = solve(synthetic_task(60), PlanningConfig(check_pddl=True))
     assert report.valid and report.optimal and len(report.result.plan) == 149
 
 

@@ -20,6 +20,18 @@ class ProbeplanError(Exception):
     """An error a user can act on: the CLI prints its message on one line and exits non-zero."""
 
 
+class NoUsableAnswer(ProbeplanError):
+    """A language-model stage gave up: none of the model's answers (after its corrections) could be used.
+
+    That is the method failing, not the program: the benchmarks score it as a wrong answer. Callers tell it
+    apart by its type, never by its message.
+    """
+
+    def __init__(self, stage: str, message: str) -> None:
+        super().__init__(message)
+        self.stage = stage
+
+
 class Property(str, Enum):
     """The five physical properties of the bin-packing domain (paper Sec. 4.1.2).
 

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..dataset import lookalikes, paper_objects
-from ..model import ProbeplanError, Task
+from ..model import NoUsableAnswer, Task
 from .cassettes import trial_llm
 from .trial import Trial
 
@@ -31,14 +31,13 @@ def _missing(*modules: str) -> str | None:
     return None
 
 
-def is_no_answer(error: ProbeplanError) -> bool:
+def is_no_answer(error: BaseException) -> bool:
     """True when a language-model stage gave up on the model's answers (after its corrections).
 
     That is the method failing, to be scored as a wrong answer, not the benchmark failing; the
-    stages raise it as a ProbeplanError whose message starts this way.
+    stages raise it as :class:`~probeplan.model.NoUsableAnswer`.
     """
-    text = str(error)
-    return text.startswith("stage ") and "no usable answer" in text
+    return isinstance(error, NoUsableAnswer)
 
 
 def chat_model(trial: Trial):
@@ -64,49 +63,29 @@ def planning_missing() -> str | None:
     return _missing("probeplan.planning.loop")
 
 
-#: Our planning method → the planner registered in probeplan.planning.
-PLANNERS = {"offline": "fast-downward-opt", "llm": "llm"}
-
-
-@lru_cache(maxsize=4)
-def _offline_planner(name: str):
-    from ..planning import create_planner
-
-    return create_planner(name)
-
-
-def _planner(trial: Trial):
-    from ..planning import create_planner
-
-    if trial.method == "offline":
-        return _offline_planner(PLANNERS["offline"]), None
-    model = chat_model(trial)
-    return create_planner(PLANNERS[trial.method], chat=model), model
-
-
 def plan_with_replanning(task: Task, trial: Trial, *, max_replans: int) -> list[dict]:
-    """Run the replanning loop on ``task`` with the trial's planner; one dict per round.
+    """Plan ``task`` through the planning service with the trial's planner; one dict per round.
 
+    ``offline`` is the default planner on the compiled domain; ``llm`` is the paper's method, the
+    language model writing the domain and the plan, with the trial's chat model.
     Each round: ``round``, ``case`` (None for success, "I", "II", or why the script did not run:
     "syntax", "runtime", "blocked"), ``plan_length``, ``plan``, ``semantic_errors``, ``planner_time_s``.
     """
-    from ..planning import PlanningProblem, replan_loop
+    from ..planning import DEFAULT_PLANNER, PlanningConfig, solve
 
-    planner, model = _planner(trial)
+    model = chat_model(trial) if trial.method != "offline" else None
     try:
-        problem = PlanningProblem.from_task(task)
-        if hasattr(planner, "prepare"):      # a planner that writes its own domain and goal first
-            problem = planner.prepare(problem)
-        loop = replan_loop(planner, problem, max_replans=max_replans)
+        config = (PlanningConfig(DEFAULT_PLANNER, max_replans=max_replans, pddl_text=False) if model is None else
+                  PlanningConfig("llm", domain="llm", chat=model, max_replans=max_replans, pddl_text=False))
+        outcome = solve(task, config)
     finally:
         if model is not None:
             model.close()
     rounds = []
-    for rd in loop.rounds:
-        d = rd.to_dict()
+    for d in (rd.to_dict() for rd in outcome.loop.rounds):
         rounds.append({"round": d["round"], "case": d["case"], "plan_length": len(d["plan"]), "plan": d["plan"],
-                       "constraints_ok": d.get("constraints_ok"), "goal_reached": d.get("goal_reached"),
-                       "semantic_errors": d.get("semantic_errors", []), "planner_time_s": d["planner_time_s"]})
+                       "constraints_ok": d["constraints_ok"], "goal_reached": d["goal_reached"],
+                       "semantic_errors": d["semantic_errors"], "planner_time_s": d["planner_time_s"]})
     return rounds
 
 

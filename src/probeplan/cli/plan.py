@@ -49,7 +49,7 @@ def _show_plan(d: dict) -> None:
     for r in d.get("rounds", [])[:-1]:       # with a model: what each rejected round got wrong
         why = r["semantic_errors"] or ([r["syntax_error"]] if r["syntax_error"] else r["unreached"])
         print(f"round {r['round']} rejected (case {r['case']}): {'; '.join(map(str, why))}")
-    if "replans" in d:
+    if "llm" in d:
         print(f"replans: {d['replans']}   model calls: {d['llm']['calls']}")
     if d["pddl_validation"] and not d["pddl_validation"]["valid"]:
         print(f"PDDL validation: {d['pddl_validation']['reason']}")
@@ -63,10 +63,11 @@ def plan_cmd(
     scene: SceneOption = None,
     planner: Annotated[Optional[str], typer.Option(
         "--planner", metavar="NAME", show_default=False,
-        help="Planner to use (default: fast-downward-opt).")] = None,
+        help="Planner to use (default: fast-downward-opt), or llm.")] = None,
     out: Annotated[Optional[Path], typer.Option(
         "--out", "-o", metavar="DIR", show_default=False,
-        help="Write plan.py (the paper-style script), goal.md, plan.txt, domain.pddl and problem.pddl here.")] = None,
+        help="Write plan.py (the paper-style script), plan.txt, goal.md, domain.py, each round's script and "
+             "(offline domain) domain.pddl and problem.pddl here.")] = None,
     timeout: TimeoutOption = 10.0,
     domain: Annotated[str, typer.Option(
         "--domain", metavar="offline|llm",
@@ -80,61 +81,33 @@ def plan_cmd(
     as_json: JsonOption = False,
 ) -> None:
     """Plan a paper instance or a scene, and validate the plan (PDDL and script; with a model, replanning)."""
-    from ..planning import DEFAULT_PLANNER, plan_task
+    from ..planning import DEFAULT_PLANNER, PlanningConfig, solve
 
     task = _task(instance, scene)
     if domain not in ("offline", "llm"):
         raise ProbeplanError(f"unknown --domain {domain!r} (offline or llm)")
+    chat = None
     if planner == "llm" or domain == "llm":
-        data = _plan_with_model(task, planner or "fast-downward", domain, llm, max_replans, timeout, out)
-    else:
-        data = plan_task(task, planner or DEFAULT_PLANNER, out, timeout).to_dict()
+        from ..llm.spec import chat_model_or_none
+
+        chat = chat_model_or_none(llm)
+        if chat is None:
+            raise ProbeplanError("--planner llm and --domain llm need a language model: "
+                                 "give --llm openai:MODEL, record:FILE or replay:FILE")
+    try:
+        config = PlanningConfig(planner or DEFAULT_PLANNER, domain=domain, chat=chat, max_replans=max_replans,
+                                timeout=timeout, check_pddl=domain == "offline")
+        outcome = solve(task, config)
+        usage = chat.usage_report() if chat is not None else None
+    finally:
+        if chat is not None:
+            chat.close()
+    if out is not None:
+        outcome.write(out)
+    data = outcome.to_dict(usage)
     emit(data, as_json, _show_plan)
     if not data["valid"]:
         raise typer.Exit(1)
-
-
-def _plan_with_model(task: Task, planner: str, domain: str, llm: str, max_replans: int, timeout: float,
-                     out: Path | None) -> dict:
-    """The paper's planning loop with a language model writing the plan and/or the domain."""
-    import time
-
-    from ..llm.spec import chat_model_or_none
-    from ..model import optimal_plan_length
-    from ..run.planning import plan_with_replanning, save_plan
-
-    chat = chat_model_or_none(llm)
-    if chat is None:
-        raise ProbeplanError("--planner llm and --domain llm need a language model: "
-                             "give --llm openai:MODEL, record:FILE or replay:FILE")
-    started = time.perf_counter()
-    try:
-        outcome = plan_with_replanning(task, planner=planner, domain=domain, chat=chat,
-                                       max_replans=max_replans, timeout=timeout)
-        usage = chat.usage_report()
-    finally:
-        chat.close()
-    final = outcome.final
-    files = save_plan(outcome, out) if out is not None else {}
-    shortest = optimal_plan_length(task.objects)
-    return {
-        "objects": [o.to_dict() for o in task.objects],
-        "plan": final.result.steps,
-        "valid": bool(outcome.loop.success),
-        "optimal": bool(outcome.loop.success) and len(final.result.plan) == shortest,
-        "planner": outcome.planner,
-        "warnings": list(outcome.compiled.warnings) + ([final.result.message] if final.result.message else []),
-        "time_s": round(time.perf_counter() - started, 4),
-        "python_script": files.get("script", final.result.script),
-        "plan_length": len(final.result.plan),
-        "optimal_length": shortest,
-        "pddl_validation": None,
-        "script_validation": final.verdict.to_dict(),
-        "replans": outcome.loop.replans,
-        "rounds": [r.to_dict() for r in outcome.loop.rounds],
-        "llm": usage,
-        "files": files,
-    }
 
 
 def _show_verdict(d: dict) -> None:

@@ -85,9 +85,9 @@ def run_cmd(
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
                          detector=detector, detector_weights=detector_weights, vit_weights=vit_weights)
-    data = run(options, Progress() if quiet else RichProgress())
-    emit(data, as_json, _show)
-    if not data["success"]:
+    result = run(options, Progress() if quiet else RichProgress())
+    emit(result.to_dict(), as_json, _show)
+    if not result.success:
         raise typer.Exit(1)
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..fileio import write_atomically
 from ..model import ProbeplanError
 from .schema import Condition, Domain, Fact, Requires, SomeInBin
 
@@ -111,9 +112,8 @@ def write_pddl(problem: Any, out_dir: Path) -> tuple[Path, Path]:
     domain_text, problem_text = pddl_texts(problem)
     d, p = out_dir / "domain.pddl", out_dir / "problem.pddl"
     try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        d.write_text(domain_text)
-        p.write_text(problem_text)
+        write_atomically(d, domain_text)
+        write_atomically(p, problem_text)
     except OSError as e:
         raise ProbeplanError(f"cannot write PDDL to {out_dir}: {e.strerror or e}") from None
     return d, p

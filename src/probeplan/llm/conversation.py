@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Callable, TypeVar
 
-from ..model import ProbeplanError
+from ..model import NoUsableAnswer
 from .chat import ChatModel, ImageLike, Message
 from .parsing import ParseFailure
 from .templates import render
@@ -36,7 +36,7 @@ class Conversation:
 
         ``parse`` raises :class:`ParseFailure` for an unusable answer; the model is
         then told what was wrong, up to :attr:`corrections` times, after which the
-        stage fails with a :class:`ProbeplanError` quoting the start of the last answer.
+        stage fails with a :class:`~probeplan.model.NoUsableAnswer` quoting the start of the last answer.
         """
         self.messages.append(Message.user(*([parts] if isinstance(parts, str) else parts)))
         for attempt in range(self.corrections + 1):
@@ -52,7 +52,7 @@ class Conversation:
                 self.messages.append(Message.user(render("corrective", reason=reason)))
         quoted = " ".join(answer.split())
         quoted = quoted[:QUOTE_CHARS] + ("…" if len(quoted) > QUOTE_CHARS else "")
-        raise ProbeplanError(f"stage {self.stage}: no usable answer after {self.corrections + 1} attempt(s) "
+        raise NoUsableAnswer(self.stage, f"stage {self.stage}: no usable answer after {self.corrections + 1} attempt(s) "
                              f"({reason}); the last answer began: {quoted!r}")
 
 

@@ -22,11 +22,12 @@ from typing import TYPE_CHECKING
 
 from ..instance import goal_table
 from ..model import Plan, Primitive, ProbeplanError, Step
-from ..planning.base import Planner, PlanningProblem, PlanResult, planners
+from ..planning.base import Planner, PlanningProblem, PlanResult
+from ..planning.script import render_main
 from .chat import ChatModel
 from .conversation import DEFAULT_CORRECTIONS
 from .parsing import main_block
-from .script import INIT_HEADER, plan_of
+from .script import INIT_HEADER, assemble_script, plan_of
 from .session import ScriptWriter
 from .spec import create_chat_model
 
@@ -106,6 +107,16 @@ class LLMPlanner(Planner):
         self.writer, self._task_key = writer, problem.task.to_dict()
         return problem
 
+    @property
+    def goal_table(self) -> str:
+        """The goal table the script is judged against (the model's with ``domain="llm"``), once prepared."""
+        return self.writer.goal_table if self.writer is not None else ""
+
+    def script_with_plan(self, problem: PlanningProblem, plan: Plan) -> str:
+        """The script as written so far (classes, actions, initial state) with ``plan`` as its ``__main__`` block."""
+        w = self._writer_for(problem)
+        return assemble_script(w.object_src, w.action_src, w.init_src, render_main(problem.instance, plan))
+
     def _writer_for(self, problem: PlanningProblem) -> ScriptWriter:
         if self.writer is None or self._task_key != problem.task.to_dict():
             self.prepare(problem)
@@ -128,13 +139,56 @@ class LLMPlanner(Planner):
         return problem.with_domain_python(writer.object_src + "\n\n\n" + writer.action_src + "\n")
 
 
-@planners.register("llm")
-def _create(chat: ChatModel | None = None, llm: str | None = None, domain: str = "llm",
-            corrections: int = DEFAULT_CORRECTIONS) -> LLMPlanner:
-    """``create_planner("llm", chat=model)`` or ``create_planner("llm", llm="replay:run.json")``."""
-    if chat is None:
-        if llm is None:
-            raise ProbeplanError("the llm planner needs a language model: --llm openai:MODEL, record:FILE or "
-                                 "replay:FILE")
-        chat = create_chat_model(llm)
-    return LLMPlanner(chat, domain=domain, corrections=corrections)
+class ModelDomainPlanner(Planner):
+    """``--domain llm`` with a classical planner: the model writes the script's domain, the classical planner the plan.
+
+    The classical planner plans on the domain compiled from the properties; its
+    plan is then run against the model's classes, initial state and goal. When
+    the validator rejects it, the model revises its actions from the execution
+    result (the plan, being optimal for the properties, stays).
+    """
+
+    def __init__(self, classical: Planner, chat: ChatModel, corrections: int = DEFAULT_CORRECTIONS) -> None:
+        self.classical = classical
+        self.writer = LLMPlanner(chat, domain="llm", corrections=corrections)
+        self.name = f"{classical.name} on the model's domain"
+        self._compiled: PlanningProblem | None = None
+        self._plan: PlanResult | None = None
+
+    def prepare(self, problem: PlanningProblem) -> PlanningProblem:
+        self._compiled, self._plan = problem, None
+        return self.writer.prepare(problem)
+
+    def plan(self, problem: PlanningProblem, feedback: "Feedback | None" = None) -> PlanResult:
+        if self._compiled is None:
+            problem = self.prepare(problem)
+        assert self._compiled is not None
+        if self._plan is None:        # the compiled domain does not change between rounds
+            self._plan = self.classical.plan(self._compiled)
+        first = self._plan
+        script = self.writer.script_with_plan(self._compiled, first.plan)
+        return PlanResult(first.plan, self.classical.name, first.time_s, script, solved=first.solved,
+                          message=first.message, details=dict(first.details, goal_table=self.writer.goal_table))
+
+    def regenerate_actions(self, problem: PlanningProblem, feedback: "Feedback") -> PlanningProblem:
+        return self.writer.regenerate_actions(problem, feedback)
+
+
+def _chat(chat: ChatModel | None, llm: str | None) -> ChatModel:
+    if chat is not None:
+        return chat
+    if llm is None:
+        raise ProbeplanError("the llm planner needs a language model: --llm openai:MODEL, record:FILE or replay:FILE")
+    return create_chat_model(llm)
+
+
+def create_llm_planner(chat: ChatModel | None = None, llm: str | None = None, domain: str = "llm",
+                       corrections: int = DEFAULT_CORRECTIONS) -> LLMPlanner:
+    """The ``llm`` planner: ``create_planner("llm", chat=model)`` or ``create_planner("llm", llm="replay:run.json")``."""
+    return LLMPlanner(_chat(chat, llm), domain=domain, corrections=corrections)
+
+
+def create_model_domain_planner(planner: Planner, chat: ChatModel | None = None, llm: str | None = None,
+                                corrections: int = DEFAULT_CORRECTIONS) -> ModelDomainPlanner:
+    """The ``llm`` domain writer of :data:`probeplan.planning.domain_writers` around a classical ``planner``."""
+    return ModelDomainPlanner(planner, _chat(chat, llm), corrections=corrections)

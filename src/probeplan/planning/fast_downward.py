@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import os
 import time
+from typing import Any
 
 from ..domain import build_problem, compile_domain, up_environment
 from ..instance import describe_instance
 from ..model import Plan, Primitive, ProbeplanError, Step
-from .base import Planner, PlanningProblem, PlanResult, planners
+from .base import Planner, PlanningProblem, PlanResult
 from .script import assemble_script
 from .symmetry import expand_plan, representative_task
 
@@ -70,13 +71,13 @@ class FastDownwardPlanner(Planner):
                           message=None if solved else f"Fast Downward found no plan ({status})", details=details)
 
 
-@planners.register("fast-downward-opt")
-def _optimal(**options) -> FastDownwardPlanner:
+def optimal(**options: Any) -> FastDownwardPlanner:
+    """The ``fast-downward-opt`` planner of :data:`~.base.planners`."""
     return FastDownwardPlanner("fast-downward-opt", **options)
 
 
-@planners.register("fast-downward")
-def _satisficing(**options) -> FastDownwardPlanner:
+def satisficing(**options: Any) -> FastDownwardPlanner:
+    """The ``fast-downward`` planner of :data:`~.base.planners`."""
     return FastDownwardPlanner("fast-downward", **options)
 
 

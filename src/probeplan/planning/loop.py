@@ -12,7 +12,8 @@ as ``syntax``, ``runtime`` or ``blocked``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from enum import StrEnum
+from typing import Any, Callable
 
 from ..instance import GoalTable
 from ..validation import DEFAULT_TIMEOUT_S, ScriptVerdict, validate_script
@@ -20,23 +21,40 @@ from .base import Planner, PlanningProblem, PlanResult
 
 DEFAULT_MAX_REPLANS = 5
 
-CASE_CONSTRAINT_VIOLATED = "I"
-CASE_GOAL_NOT_REACHED = "II"
 
 
-def classify(verdict: ScriptVerdict) -> str | None:
+class Case(StrEnum):
+    """How a round failed. The values are what the run JSON and the benchmarks record."""
+
+    CONSTRAINT_VIOLATED = "I"       # the paper's Case I: some ``Cannot …`` line
+    GOAL_NOT_REACHED = "II"         # the paper's Case II: no rule broken, but the goal was missed
+    SYNTAX = "syntax"               # the script does not parse
+    BLOCKED = "blocked"             # the sandbox refused or stopped the script
+    RUNTIME = "runtime"             # the script raised before it finished
+
+    @property
+    def ran_through(self) -> bool:
+        """True for the paper's two cases: the script ran to its end."""
+        return self in (Case.CONSTRAINT_VIOLATED, Case.GOAL_NOT_REACHED)
+
+
+CASE_CONSTRAINT_VIOLATED = Case.CONSTRAINT_VIOLATED
+CASE_GOAL_NOT_REACHED = Case.GOAL_NOT_REACHED
+
+
+def classify(verdict: ScriptVerdict) -> Case | None:
     """``None`` for a success, else the kind of failure."""
     if verdict.success:
         return None
     if verdict.syntax_error:
-        return "syntax"
+        return Case.SYNTAX
     if verdict.blocked:
-        return "blocked"
+        return Case.BLOCKED
     if verdict.semantic_errors:
-        return CASE_CONSTRAINT_VIOLATED
+        return Case.CONSTRAINT_VIOLATED
     if verdict.runtime_error:
-        return "runtime"
-    return CASE_GOAL_NOT_REACHED
+        return Case.RUNTIME
+    return Case.GOAL_NOT_REACHED
 
 
 @dataclass
@@ -48,7 +66,7 @@ class Feedback:
     verdict: ScriptVerdict
 
     @property
-    def case(self) -> str | None:
+    def case(self) -> Case | None:
         return classify(self.verdict)
 
     @property
@@ -64,14 +82,14 @@ class Round:
     verdict: ScriptVerdict
 
     @property
-    def case(self) -> str | None:
+    def case(self) -> Case | None:
         return classify(self.verdict)
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         v = self.verdict
         return {"round": self.number, "planner": self.result.planner, "plan": self.result.steps,
                 "plan_length": len(self.result.plan), "planner_time_s": round(self.result.time_s, 4),
-                "case": self.case, "success": v.success,
+                "case": None if self.case is None else self.case.value, "success": v.success,
                 "constraints_ok": not v.semantic_errors and not v.syntax_error and not v.blocked,
                 "goal_reached": v.goal_reached, "semantic_errors": v.semantic_errors, "unreached": v.unreached,
                 "syntax_error": v.syntax_error, "runtime_error": v.runtime_error, "blocked": v.blocked}
@@ -94,7 +112,7 @@ class LoopResult:
     def final(self) -> Round:
         return self.rounds[-1]
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"success": self.success, "replans": self.replans, "rounds": [r.to_dict() for r in self.rounds]}
 
 

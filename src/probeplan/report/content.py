@@ -14,6 +14,7 @@ from typing import Any
 
 from ..instance.describe import INIT_HEADER
 from ..model import CONSTRAINTS, PROPERTY_MEANINGS, Property
+from ..result import RunResult
 from .blocks import Block, Bullets, Code, Columns, Details, Figure, Figures, Heading, Nav, Para, Table
 
 _STAGE_WORDS = {
@@ -71,8 +72,8 @@ def _label(key: str) -> str:
     return key.replace("_", " ")
 
 
-def _rel(path: str, run: dict) -> str:
-    p, out = Path(path), Path(run.get("out", "."))
+def _rel(path: str, run: RunResult) -> str:
+    p, out = Path(path), Path(run.out)
     try:
         return str(p.relative_to(out))
     except ValueError:
@@ -85,30 +86,30 @@ def _words(props: list[str]) -> str:
 
 # ---------------------------------------------------------------------------------------------- sections
 
-def _summary(run: dict) -> list[Block]:
-    scene = run["scene"]
-    n = len(run["objects"])
-    title = f"probeplan run: {scene['source']} (seed {scene['seed']})"
-    val = run["validation"]
-    if run["success"]:
-        rounds = ("with no replanning" if run["replans"] == 0 else
-                  f"after {run['replans']} replanning round{'s' if run['replans'] != 1 else ''}")
-        verdict = (f"The plan was found and validated: {run['plan_length']} steps "
-                   f"(the shortest possible is {run['optimal_length']}), {rounds}.")
+def _summary(run: RunResult) -> list[Block]:
+    scene = run.scene
+    n = len(run.objects)
+    title = f"probeplan run: {scene.source} (seed {scene.seed})"
+    val = run.validation
+    if run.success:
+        rounds = ("with no replanning" if run.replans == 0 else
+                  f"after {run.replans} replanning round{'s' if run.replans != 1 else ''}")
+        verdict = (f"The plan was found and validated: {run.plan_length} steps "
+                   f"(the shortest possible is {run.optimal_length}), {rounds}.")
         tone = "ok"
     else:
-        why = val["semantic_errors"][:1] or [val["syntax_error"] or val["runtime_error"] or val["blocked"]
+        why = val.semantic_errors[:1] or [val.syntax_error or val.runtime_error or val.blocked
                                             or "the goal was not reached"]
-        verdict = (f"No valid plan after {run['replans']} replanning round{'s' if run['replans'] != 1 else ''}: "
+        verdict = (f"No valid plan after {run.replans} replanning round{'s' if run.replans != 1 else ''}: "
                    f"{why[0]}")
         tone = "bad"
     blocks: list[Block] = [
         Heading(1, title),
         Para(verdict, tone),
-        Para(f"{n} object{'s' if n != 1 else ''} on the table: {run['probed']} probed by the robot in this run, "
-             f"{run['known']} already in the knowledge base. Instruction: “{scene['instruction']}” "
-             f"Total time {run['timings'].get('total', 0):.1f} s; {run['llm_calls']} language-model call"
-             f"{'s' if run['llm_calls'] != 1 else ''}."),
+        Para(f"{n} object{'s' if n != 1 else ''} on the table: {run.probed} probed by the robot in this run, "
+             f"{run.known} already in the knowledge base. Instruction: “{scene.instruction}” "
+             f"Total time {run.timings.get('total', 0):.1f} s; {run.llm_calls} language-model call"
+             f"{'s' if run.llm_calls != 1 else ''}."),
         Para("How this run worked: two cameras looked at the table; every object was found and named "
              "color_dimension_shape; objects already in the knowledge base K kept their known property, and each "
              "unseen one was handed to the robot, which bent, folded or pushed it (by its dimension) and watched "
@@ -116,22 +117,22 @@ def _summary(run: dict) -> list[Block]:
              "problem were generated, a plan was made, and the plan was run as a Python script in a sandbox "
              "that checks every rule.", "note"),
     ]
-    st = run["stages"]
-    rows = [["naming", st["naming"], _STAGE_WORDS["naming"].get(st["naming"], "")],
-            ["probing", st["probing"], _STAGE_WORDS["probing"].get(st["probing"], "")],
-            ["domain", st["domain"], _STAGE_WORDS["domain"].get(st["domain"], "")],
-            ["planner", st["planner"], _STAGE_WORDS["planner"].get(st["planner"], run["planner"])],
-            ["language model", st["llm"], "none called: every stage ran offline" if st["llm"] == "offline"
+    st = run.stages
+    rows = [["naming", st.naming, _STAGE_WORDS["naming"].get(st.naming, "")],
+            ["probing", st.probing, _STAGE_WORDS["probing"].get(st.probing, "")],
+            ["domain", st.domain, _STAGE_WORDS["domain"].get(st.domain, "")],
+            ["planner", st.planner, _STAGE_WORDS["planner"].get(st.planner, run.planner)],
+            ["language model", st.llm, "none called: every stage ran offline" if st.llm == "offline"
              else "one model for every model stage"],
-            ["knowledge base", run["kb"], "where learned properties are kept, with their evidence, for later runs"]]
+            ["knowledge base", run.kb, "where learned properties are kept, with their evidence, for later runs"]]
     blocks += [Nav(_SECTIONS), Table(["stage", "choice", "what it means"], rows)]
-    if run["warnings"]:
-        blocks += [Heading(3, "Warnings"), Bullets(run["warnings"])]
+    if run.warnings:
+        blocks += [Heading(3, "Warnings"), Bullets(run.warnings)]
     return blocks
 
 
-def _scene(run: dict) -> list[Block]:
-    f = run["files"]
+def _scene(run: RunResult) -> list[Block]:
+    f = run.files
     blocks: list[Block] = [
         Heading(2, "1. The scene", "scene"),
         Para("What the top and side cameras saw, with each detected object boxed and labelled with its name. "
@@ -144,14 +145,14 @@ def _scene(run: dict) -> list[Block]:
                      Figure(f["background_side"], "empty table, side")])]),
     ]
     rows = []
-    for d in run["detections"]:
+    for d in run.detections:
         rows.append([str(d["index"]), d["name"], d["dimension"], d["shape"], d["color"],
                      f"({d['position'][0]:+.3f}, {d['position'][1]:+.3f})",
                      f"{d['extent'][0] * 100:.1f} × {d['extent'][1] * 100:.1f}", f"{d['height'] * 100:.1f}"])
     blocks += [Para("What perception measured (metres on the table; footprint and height in centimetres):"),
                Table(["#", "perception's name", "dim.", "shape", "colour", "position x, y (m)", "footprint (cm)",
                       "height (cm)"], rows)]
-    naming = run.get("naming") or {}
+    naming = run.naming or {}
     if naming.get("matched"):
         blocks += [Para(f"The language model named the objects from the {naming.get('variant', '')} views; each of "
                         "its names was tied to the detection whose measured colour, dimension and shape agree best:"),
@@ -178,9 +179,9 @@ def _evidence_line(o: dict) -> str:
     return "; ".join(bits)
 
 
-def _properties(run: dict) -> list[Block]:
+def _properties(run: RunResult) -> list[Block]:
     rows, tones = [], []
-    for o in run["objects"]:
+    for o in run.objects:
         rows.append([o["name"], _words(o["properties"]), _source_words(o), _evidence_line(o)])
         tones.append(o["source"])
     meanings = [f"`{p.value}`: {PROPERTY_MEANINGS[p]}" for p in Property]
@@ -250,10 +251,10 @@ def _probe_figures(images: dict, view: str) -> Figures:
                     for ph in ("before", "during", "after")])
 
 
-def _probes(run: dict) -> list[Block]:
+def _probes(run: RunResult) -> list[Block]:
     blocks: list[Block] = [Heading(2, "3. Probes", "probes")]
-    probed = [o for o in run["objects"] if o["source"] == "probed"]
-    known = [o for o in run["objects"] if o["source"] == "kb"]
+    probed = [o for o in run.objects if o["source"] == "probed"]
+    known = [o for o in run.objects if o["source"] == "kb"]
     if not probed:
         blocks.append(Para("Nothing was probed: every object was already in the knowledge base."))
     for o in probed:
@@ -297,14 +298,14 @@ def _pipe_table(text: str) -> Table | None:
     return Table(rows[0], rows[1:]) if rows else None
 
 
-def _domain(run: dict) -> list[Block]:
-    f = run["files"]
-    kept = set(run["constraints"])
+def _domain(run: RunResult) -> list[Block]:
+    f = run.files
+    kept = set(run.constraints)
     blocks: list[Block] = [Heading(2, "4. Domain and instance", "domain")]
     blocks += [Para("The rules the plan must obey (the constraint set C), as compiled for these objects:"),
                Bullets([f"({c.number}) {c.text}" + ("" if c.number in kept else " (dropped: it does not apply here)")
                         for c in CONSTRAINTS])]
-    who = "the language model" if run["stages"]["domain"] == "llm" else "the offline domain generator"
+    who = "the language model" if run.stages.domain == "llm" else "the offline domain generator"
     blocks += [Para(f"The domain as executable Python (`Object`, `Box` and `Action` with one method per primitive), "
                     f"written by {who}:"),
                Details("domain.py", [Code(_read(f.get("domain_python")), "python")])]
@@ -323,16 +324,16 @@ def _domain(run: dict) -> list[Block]:
     return blocks
 
 
-def _plan(run: dict) -> list[Block]:
+def _plan(run: RunResult) -> list[Block]:
     blocks: list[Block] = [Heading(2, "5. Plan", "plan")]
-    if run["plan"]:
-        blocks += [Para(f"{run['plan_length']} steps by {run['planner']}:"),
-                   Bullets([f"`{s}`" for s in run["plan"]], ordered=True, columns=3 if len(run["plan"]) > 8 else 1)]
+    if run.plan:
+        blocks += [Para(f"{run.plan_length} steps by {run.planner}:"),
+                   Bullets([f"`{s}`" for s in run.plan], ordered=True, columns=3 if len(run.plan) > 8 else 1)]
     else:
         blocks.append(Para("The planner returned no plan.", "bad"))
-    if len(run["rounds"]) > 1:
+    if len(run.rounds) > 1:
         rows = []
-        for r in run["rounds"]:
+        for r in run.rounds:
             problem = ("ok" if r["success"] else
                        (r["semantic_errors"][0] if r["semantic_errors"] else r["syntax_error"] or r["runtime_error"]
                         or r["blocked"] or "goal not reached"))
@@ -343,40 +344,40 @@ def _plan(run: dict) -> list[Block]:
                         "which revised its actions and then the plan (case I: a rule was broken; case II: no rule was "
                         "broken but the goal was not reached)."),
                    Table(["round", "outcome", "steps", "first problem"], rows,
-                         ["ok" if r["success"] else "bad" for r in run["rounds"]])]
-        scripts = [Details(f"round {r['round']} script", [Code(_read(run["files"].get(f"round_{r['round']}")), "python")])
-                   for r in run["rounds"]]
+                         ["ok" if r["success"] else "bad" for r in run.rounds])]
+        scripts = [Details(f"round {r['round']} script", [Code(_read(run.files.get(f"round_{r['round']}")), "python")])
+                   for r in run.rounds]
         blocks += scripts
-    blocks += [Details("the complete script that was validated (plan.py)", [Code(_read(run["files"].get("script")), "python")])]
+    blocks += [Details("the complete script that was validated (plan.py)", [Code(_read(run.files.get("script")), "python")])]
     return blocks
 
 
-def _validation(run: dict) -> list[Block]:
-    v = run["validation"]
+def _validation(run: RunResult) -> list[Block]:
+    v = run.validation
     blocks: list[Block] = [Heading(2, "6. Validation", "validation"),
                            Para("The script was executed in a sandbox: every action checks its preconditions and "
                                 "prints a `Cannot …` line when a rule is broken; at the end the state is compared with "
                                 "the goal table.")]
-    if v["success"]:
+    if v.success:
         blocks.append(Para("Valid: no rule was broken and the goal was reached.", "ok"))
     else:
-        problems = v["semantic_errors"] + [x for x in (v["syntax_error"], v["runtime_error"], v["blocked"]) if x]
-        if not v["goal_reached"]:
-            problems.append("goal not reached" + (f": {', '.join(v['unreached'])}" if v["unreached"] else ""))
+        problems = v.semantic_errors + [x for x in (v.syntax_error, v.runtime_error, v.blocked) if x]
+        if not v.goal_reached:
+            problems.append("goal not reached" + (f": {', '.join(v.unreached)}" if v.unreached else ""))
         blocks += [Para("Not valid.", "bad"), Bullets(problems or ["the script did not succeed"])]
-    blocks += [Details(f"the script's output ({len(v['output'])} lines)", [Code("\n".join(v["output"]) or "(no output)")])]
+    blocks += [Details(f"the script's output ({len(v.output)} lines)", [Code("\n".join(v.output) or "(no output)")])]
     return blocks
 
 
-def _costs(run: dict) -> list[Block]:
-    t = run["timings"]
+def _costs(run: RunResult) -> list[Block]:
+    t = run.timings
     total = t.get("total") or sum(t.values()) or 1.0
     order = [k for k in _TIMING_WORDS if k in t] + [k for k in t if k not in _TIMING_WORDS]
     rows = [[_TIMING_WORDS.get(k, k), f"{t[k]:.2f}", f"{100 * t[k] / total:.0f} %" if k != "total" else ""]
             for k in order]
     blocks: list[Block] = [Heading(2, "7. Time and language-model use", "costs"),
                            Table(["stage", "seconds", "share"], rows)]
-    llm = run["llm"]
+    llm = run.llm
     if llm.get("calls"):
         rows = [[stage, str(u["calls"]), str(u["tokens_in"]), str(u["tokens_out"]), str(u.get("corrections", 0))]
                 for stage, u in llm["by_stage"].items()]
@@ -388,16 +389,16 @@ def _costs(run: dict) -> list[Block]:
                    Table(["stage", "calls", "tokens in", "tokens out", "corrections"], rows)]
     else:
         blocks.append(Para("No language model was used."))
-    files = run["files"]
+    files = run.files
     blocks += [Heading(3, "Files"),
-               Para(f"In `{run.get('out', '')}`; the object's probe images and sensing are under `probes/<name>/`."),
+               Para(f"In `{run.out}`; the object's probe images and sensing are under `probes/<name>/`."),
                Bullets([f"{k.replace('_', ' ')}: `{_rel(v, run)}`" for k, v in files.items() if not k.startswith("round_")],
                        columns=2)]
     return blocks
 
 
-def build(run: dict) -> tuple[str, list[Block]]:
-    """The report's title and blocks for one run JSON."""
+def build(run: RunResult) -> tuple[str, list[Block]]:
+    """The report's title and blocks for one run."""
     blocks = _summary(run) + _scene(run) + _properties(run) + _probes(run) + _domain(run) + _plan(run) \
         + _validation(run) + _costs(run)
     title = blocks[0].text if isinstance(blocks[0], Heading) else "probeplan run"

@@ -6,13 +6,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..model import ProbeplanError
+from ..planning.base import DEFAULT_PLANNER
 
 #: Choices per stage. Planners are reached through the planning registry, so any registered name also works.
 NAMING = ("offline", "llm")
 PROBING = ("measured", "image", "image+name", "robot", "robot+tree")
 DOMAIN = ("offline", "llm")
-PLANNERS = ("fast-downward", "llm")
-DEFAULT_PLANNER = "fast-downward"
+PLANNERS = ("fast-downward-opt", "fast-downward", "llm")
 
 LLM_HELP = "openai:MODEL, record:FILE or replay:FILE"
 
@@ -53,7 +53,6 @@ class RunOptions:
 
     def check(self) -> None:
         from ..llm.spec import parse_llm_spec
-        from ..planning import fast_downward  # noqa: F401  (registers the Fast Downward planners)
         from ..planning import planners
 
         if (self.instance is None) == (self.scene is None):
@@ -68,7 +67,7 @@ class RunOptions:
                                    ("--domain", self.domain, DOMAIN)):
             if value not in known:
                 raise ProbeplanError(f"{flag} {value!r}: expected one of {', '.join(known)}")
-        if self.planner != "llm" and self.planner not in planners.names():
+        if self.planner not in planners.names():
             raise ProbeplanError(f"--planner {self.planner!r}: expected one of {', '.join(PLANNERS)} "
                                  f"(registered planners: {', '.join(p for p in planners.names())})")
         if self.max_replans < 0:

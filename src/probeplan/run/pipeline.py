@@ -20,14 +20,15 @@ from ..model import ProbeplanError, optimal_plan_length
 from ..reasoner.namers import namers
 from ..reasoner.perception.detectors import resolve_detector
 from ..reasoner.probing import probers
+from ..fileio import write_atomically
 from ..images import save_png
+from ..planning import PlanningConfig, PlanningOutcome, solve
 from ..reasoner.reasoner import PropertyReasoner, Reasoning
+from ..result import RUN_FORMAT, RunResult, SceneInfo, StageChoices, ValidationSummary
 from .options import RunOptions
-from .planning import PlanningOutcome, plan_with_replanning, save_plan
 from .progress import Progress
 
-#: The run JSON's format name.
-RUN_FORMAT = "probeplan-run/1"
+__all__ = ["RUN_FORMAT", "load_scene", "run"]
 
 
 def load_scene(options: RunOptions) -> tuple[LabScene, str]:
@@ -40,8 +41,8 @@ def load_scene(options: RunOptions) -> tuple[LabScene, str]:
 
 
 def run(options: RunOptions, progress: Progress | None = None,
-        lab_factory: Callable[[], Lab] | None = None) -> dict:
-    """Carry out one run and write its files; returns the run JSON (also written to ``out/run.json``).
+        lab_factory: Callable[[], Lab] | None = None) -> RunResult:
+    """Carry out one run and write its files; returns the result (also written to ``out/run.json``).
 
     ``lab_factory`` makes the lab (default: ``labs.create(options.lab)``).
     """
@@ -90,34 +91,38 @@ def run(options: RunOptions, progress: Progress | None = None,
 
         task = reasoning.task(scene.instruction)
         with progress.stage(f"planning ({options.domain} domain, {options.planner} planner)"):
-            outcome = plan_with_replanning(task, planner=options.planner, domain=options.domain, chat=chat,
-                                           max_replans=options.max_replans, timeout=options.timeout)
-        timings.update(outcome.timings)
-        plan_files = save_plan(outcome, out / "plan")
+            config = PlanningConfig(options.planner, domain=options.domain, chat=chat,
+                                    max_replans=options.max_replans, timeout=options.timeout)
+            outcome = solve(task, config)
+        timings.update({k: v for k, v in outcome.timings.items() if k != "total"})
+        plan_files = outcome.write(out / "plan")
         usage = chat.usage_report() if chat is not None else {"backend": "offline", **UsageLedger().to_dict()}
     finally:
         if chat is not None:
             chat.close()
 
-    data = _result(options, scene, scene_source, kb_path, reasoning, outcome, usage, views, plan_files, timings)
+    result = _result(options, scene, scene_source, kb_path, reasoning, outcome, usage, views, plan_files, timings)
     if chat is None and options.llm.strip() != "offline":
-        data["warnings"].append(f"--llm {options.llm} was given, but every stage ran offline")
-    for w in data["warnings"]:
+        result.warnings.append(f"--llm {options.llm} was given, but every stage ran offline")
+    for w in result.warnings:
         progress.note(f"warning: {w}")
     with progress.stage("writing the report"):
         from ..report import write_reports
 
         t = time.perf_counter()
-        data["files"].update({"run_json": str(out / "run.json"), "report_md": str(out / "report.md"),
-                              "report_html": str(out / "report.html")})
+        result.files.update({"run_json": str(out / "run.json"), "report_md": str(out / "report.md"),
+                             "report_html": str(out / "report.html")})
         timings["total"] = time.perf_counter() - started     # the report shows the time up to itself
-        data["timings"] = _rounded(timings)
-        write_reports(data, out)
+        result.timings = _rounded(timings)
+        write_reports(result, out)
         timings["report"] = time.perf_counter() - t
         timings["total"] = time.perf_counter() - started
-        data["timings"] = _rounded(timings)
-    (out / "run.json").write_text(json.dumps(data, indent=2) + "\n")
-    return data
+        result.timings = _rounded(timings)
+    try:
+        write_atomically(out / "run.json", json.dumps(result.to_dict(), indent=2) + "\n")
+    except OSError as e:
+        raise ProbeplanError(f"cannot write {out / 'run.json'}: {e.strerror or e}") from None
+    return result
 
 
 def _rounded(timings: dict[str, float]) -> dict[str, float]:
@@ -137,43 +142,34 @@ def _save_views(reasoning: Reasoning, out: Path) -> dict[str, str]:
 
 
 def _result(options: RunOptions, scene: LabScene, scene_source: str, kb_path: str, reasoning: Reasoning,
-            outcome: PlanningOutcome, usage: dict, views: dict, plan_files: dict, timings: dict) -> dict:
+            outcome: PlanningOutcome, usage: dict, views: dict, plan_files: dict, timings: dict) -> RunResult:
     final = outcome.final
-    verdict = final.verdict
     task_objects = [o.scene_object() for o in reasoning.objects]
-    objects = [o.to_dict() for o in reasoning.objects]
     warnings = list(reasoning.warnings) + list(outcome.compiled.warnings)
     if final.result.message:
         warnings.append(final.result.message)
-    return {
-        "format": RUN_FORMAT,
-        "success": bool(outcome.loop.success),
-        "scene": {"name": scene.name, "source": scene_source, "instruction": scene.instruction, "seed": options.seed,
-                  "objects_laid_out": len(scene.objects)},
-        "stages": options.stages(),
-        "kb": kb_path,
-        "objects": objects,
-        "probed": sum(o.source == "probed" for o in reasoning.objects),
-        "known": sum(o.source == "kb" for o in reasoning.objects),
-        "naming": reasoning.naming,
-        "detections": [o.to_dict() for o in reasoning.perception.objects],
-        "constraints": list(outcome.compiled.domain.constraints),
-        "planner": outcome.planner,
-        "plan": final.result.steps,
-        "plan_length": len(final.result.plan),
-        "optimal_length": optimal_plan_length(task_objects),
-        "validation": {
-            "success": verdict.success, "case": final.case, "goal_reached": verdict.goal_reached,
-            "semantic_errors": verdict.semantic_errors, "unreached": verdict.unreached,
-            "syntax_error": verdict.syntax_error, "runtime_error": verdict.runtime_error,
-            "blocked": verdict.blocked, "timed_out": verdict.timed_out, "output": verdict.output,
-        },
-        "replans": outcome.loop.replans,
-        "rounds": [r.to_dict() for r in outcome.loop.rounds],
-        "timings": _rounded(timings),
-        "llm_calls": usage["calls"],
-        "llm": usage,
-        "warnings": warnings,
-        "files": {**views, **plan_files},
-        "out": str(Path(options.out).resolve()),
-    }
+    return RunResult(
+        success=bool(outcome.loop.success),
+        scene=SceneInfo(scene.name, scene_source, scene.instruction, options.seed, len(scene.objects)),
+        stages=StageChoices(**options.stages()),
+        kb=kb_path,
+        objects=[o.to_dict() for o in reasoning.objects],
+        probed=sum(o.source == "probed" for o in reasoning.objects),
+        known=sum(o.source == "kb" for o in reasoning.objects),
+        naming=reasoning.naming,
+        detections=[o.to_dict() for o in reasoning.perception.objects],
+        constraints=list(outcome.compiled.domain.constraints),
+        planner=outcome.planner,
+        plan=final.result.steps,
+        plan_length=len(final.result.plan),
+        optimal_length=optimal_plan_length(task_objects),
+        validation=ValidationSummary.of(final),
+        replans=outcome.loop.replans,
+        rounds=[r.to_dict() for r in outcome.loop.rounds],
+        timings=_rounded(timings),
+        llm_calls=usage["calls"],
+        llm=usage,
+        warnings=warnings,
+        files={**views, **plan_files},
+        out=str(Path(options.out).resolve()),
+    )

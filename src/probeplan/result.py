@@ -1,0 +1,138 @@
+"""What one ``probeplan run`` produced, as typed values: :class:`RunResult` and the parts it holds.
+
+The run writes it as ``run.json`` (:meth:`RunResult.to_dict`, field for field
+the JSON documented in docs/run.md), the report is built from it, and
+:meth:`RunResult.from_dict` reads a finished run back, so a report can be
+rebuilt from ``run.json``. The per-object, per-detection and per-round entries
+are the JSON their own stages write (``ObjectReport.to_dict``,
+``Detection.to_dict``, ``Round.to_dict``) and stay dictionaries here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+from .planning.loop import Case, Round
+from .validation import ScriptVerdict
+
+#: The run JSON's format name.
+RUN_FORMAT = "probeplan-run/1"
+
+JSON = dict[str, Any]
+
+
+@dataclass
+class SceneInfo:
+    """The scene that was laid out, and where it came from."""
+
+    name: str
+    source: str                   # "paper instance 15" or the scene file's path
+    instruction: str
+    seed: int
+    objects_laid_out: int
+
+
+@dataclass
+class StageChoices:
+    """The backend of each stage, as the user chose them."""
+
+    naming: str
+    probing: str
+    domain: str
+    planner: str
+    llm: str
+
+
+@dataclass
+class ValidationSummary:
+    """The validator's verdict on the final script."""
+
+    success: bool
+    case: Case | None             # None for a success; Case I / II, or why the script did not run through
+    goal_reached: bool
+    semantic_errors: list[str]
+    unreached: list[str]
+    syntax_error: str | None
+    runtime_error: str | None
+    blocked: str | None
+    timed_out: bool
+    output: list[str]
+
+    @classmethod
+    def of(cls, final: Round) -> "ValidationSummary":
+        v: ScriptVerdict = final.verdict
+        return cls(v.success, final.case, v.goal_reached, list(v.semantic_errors), list(v.unreached), v.syntax_error,
+                   v.runtime_error, v.blocked, v.timed_out, list(v.output))
+
+    def to_dict(self) -> JSON:
+        d = {f.name: getattr(self, f.name) for f in fields(self)}
+        d["case"] = None if self.case is None else self.case.value
+        return d
+
+    @classmethod
+    def from_dict(cls, d: JSON) -> "ValidationSummary":
+        case = d.get("case")
+        return cls(bool(d["success"]), None if case is None else Case(case), bool(d.get("goal_reached", False)),
+                   list(d.get("semantic_errors", [])), list(d.get("unreached", [])), d.get("syntax_error"),
+                   d.get("runtime_error"), d.get("blocked"), bool(d.get("timed_out", False)), list(d.get("output", [])))
+
+
+@dataclass
+class RunResult:
+    """One run, as ``run.json`` holds it (same field names, same order)."""
+
+    success: bool
+    scene: SceneInfo
+    stages: StageChoices
+    kb: str                                   # the knowledge base's path
+    objects: list[JSON]                       # per object: name, properties, source ("probed" / "kb"), evidence …
+    probed: int
+    known: int
+    naming: JSON
+    detections: list[JSON]
+    constraints: list[int]
+    planner: str
+    plan: list[str]
+    plan_length: int
+    optimal_length: int
+    validation: ValidationSummary
+    replans: int
+    rounds: list[JSON]
+    timings: dict[str, float]
+    llm_calls: int
+    llm: JSON
+    warnings: list[str]
+    files: dict[str, str]
+    out: str
+    format: str = RUN_FORMAT
+
+    _NESTED = {"scene": SceneInfo, "stages": StageChoices}
+
+    def to_dict(self) -> JSON:
+        d: JSON = {"format": self.format}
+        for f in fields(self):
+            if f.name == "format":
+                continue
+            value = getattr(self, f.name)
+            if isinstance(value, ValidationSummary):
+                value = value.to_dict()
+            elif isinstance(value, (SceneInfo, StageChoices)):
+                value = {g.name: getattr(value, g.name) for g in fields(value)}
+            d[f.name] = value
+        return d
+
+    @classmethod
+    def from_dict(cls, d: JSON) -> "RunResult":
+        """Read a run JSON back (a finished run's ``run.json``)."""
+        kwargs: JSON = {}
+        for f in fields(cls):
+            if f.name not in d:
+                continue
+            value = d[f.name]
+            if f.name == "validation":
+                value = ValidationSummary.from_dict(value)
+            elif f.name in cls._NESTED:
+                value = cls._NESTED[f.name](**value)
+            kwargs[f.name] = value
+        return cls(**kwargs)
