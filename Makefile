@@ -5,8 +5,9 @@ VENV    ?= .venv
 PYTHON  ?= python3
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.probeplan-installed
-# Debian packages the headless renderer needs (EGL through Mesa, on the CPU).
-DEBS    := libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libglvnd0 util-linux
+# Debian packages the headless renderer needs (EGL through Mesa, on the CPU), and bubblewrap for the
+# plan-script sandbox's private root.
+DEBS    := libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libglvnd0 util-linux bubblewrap
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 

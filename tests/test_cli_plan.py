@@ -57,7 +57,7 @@ def test_validate_the_papers_scripts(cli):
     assert code == 1 and not d["success"] and not d["goal_reached"]
     assert d["semantic_errors"] == ["Cannot push yellow_3D_cuboid", "Cannot push white_3D_cylinder",
                                     "Cannot push brown_3D_cylinder"]
-    assert len(d["unreached"]) == 6 and d["output"][-1] == "All task planning is done"
+    assert len(d["unreached"]) == 3 and d["output"][-1] == "All task planning is done"
 
 
 def test_validate_reports_a_stopped_script(cli, tmp_path):

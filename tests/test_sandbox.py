@@ -19,9 +19,21 @@ def secret_in_environment(monkeypatch):
     monkeypatch.setenv(SECRET_VAR, SECRET)
 
 
-def _unguarded(source: str, timeout: float = 3.0):
-    """Only the process-level layers: what stops a script that got past the language guard."""
-    return run_in_sandbox(source, limits=Limits(timeout_s=timeout), language_guard=False)
+def _unguarded(source: str, timeout: float = 3.0, os_layer: bool = False):
+    """Only the process-level layers: what stops a script that got past the language guard.
+
+    ``os_layer=False`` (the default here) leaves out bubblewrap too: the fallback confinement alone.
+    """
+    return run_in_sandbox(source, limits=Limits(timeout_s=timeout), language_guard=False, os_layer=os_layer)
+
+
+def _bwrap_only(source: str, timeout: float = 3.0):
+    """bubblewrap's root and seccomp filter (with the rlimits), without the language guard."""
+    from probeplan.validation.sandbox import os_sandbox
+
+    if os_sandbox()[0] is None:
+        pytest.skip(f"bubblewrap cannot run here: {os_sandbox()[1]}")
+    return _unguarded(source, timeout, os_layer=True)
 
 
 # ------------------------------------------------------------------ each hostile script, full sandbox
@@ -110,8 +122,8 @@ def test_a_forward_reference_cannot_be_evaluated_with_full_builtins():
 
 
 def test_allowed_modules_do_not_lead_to_other_modules():
-    v = validate_script("import dataclasses\nprint(dataclasses.sys)\n")
-    assert v.runtime_error == ("line 2: AttributeError: module 'dataclasses': 'sys' is a module that plan "
+    v = validate_script("import typing\nprint(typing.sys)\n")
+    assert v.runtime_error == ("line 2: AttributeError: module 'typing': 'sys' is a module that plan "
                                "scripts may not use")
     v = validate_script("import typing\ntyping.get_type_hints\n")
     assert "no public attribute 'get_type_hints'" in v.runtime_error
@@ -126,6 +138,8 @@ def test_the_environment_is_scrubbed():
     assert run.status == "ok"
     assert run.output.splitlines() == ["None", "['HOME', 'LANG', 'PATH', 'TMPDIR']"]
     assert SECRET not in run.output
+    run = _bwrap_only(f"import os\nprint(os.environ.get({SECRET_VAR!r}))\nprint(sorted(os.environ))\n")
+    assert run.output.splitlines() == ["None", "['HOME', 'LANG', 'PATH', 'PWD', 'TMPDIR']"]
 
 
 def test_the_working_directory_is_empty_and_other_writes_leave_no_trace(tmp_path):
@@ -176,3 +190,52 @@ def test_there_is_no_network_without_the_guard():
     if not run.isolation.get("network", "").startswith("isolated"):
         pytest.skip(f"this machine does not allow a private network namespace: {run.isolation.get('network')}")
     assert run.status == "runtime_error" and "Network is unreachable" in run.message
+
+
+# ------------------------------------------------------------------ bubblewrap's root and seccomp filter
+
+def test_bubblewrap_gives_a_private_read_only_root_without_host_files(tmp_path):
+    mark = tmp_path / "host-file.txt"
+    mark.write_text("host")
+    run = _bwrap_only(
+        "import os\nprint(sorted(os.listdir('/')))\n"
+        f"for p in ['/etc/passwd', '/proc/self/status', {str(mark)!r}, '/work', '/root/.bashrc']:\n"
+        "    try:\n        open(p).read()\n        print('read', p)\n"
+        "    except OSError as e:\n        print(type(e).__name__)\n"
+        "for p in ['/x', '/run/lock/x', '/dev/shm/x']:\n"
+        "    try:\n        open(p, 'w').write('x')\n        print('wrote', p)\n"
+        "    except OSError as e:\n        print(type(e).__name__)\n"
+        "open('/tmp/mine', 'w').write('scratch')\nprint(os.getuid())\n")
+    assert run.status == "ok", run.message
+    lines = run.output.splitlines()
+    assert set(eval(lines[0])) <= {"dev", "lib", "lib64", "root", "sandbox", "tmp", "usr"}, lines[0]
+    assert "etc" not in lines[0] and "proc" not in lines[0] and "work" not in lines[0]
+    assert lines[1:4] == ["FileNotFoundError"] * 3 and set(lines[4:6]) <= {"FileNotFoundError", "PermissionError"}
+    assert all(not line.startswith("wrote") for line in lines[6:9]) and lines[-1] == "65534"
+    assert not os.path.exists("/run/lock/x") and run.isolation["os_sandbox"].startswith("bubblewrap")
+
+
+def test_bubblewrap_refuses_processes_sockets_and_namespaces():
+    run = _bwrap_only("import os\ntry:\n    os.fork()\nexcept OSError as e:\n    print('fork', e.errno)\n"
+                      "import socket\ntry:\n    socket.socket(socket.AF_UNIX)\nexcept OSError as e:\n"
+                      "    print('socket', e.errno)\n"
+                      "import subprocess\ntry:\n    subprocess.run(['/bin/sh', '-c', 'true'])\n"
+                      "except OSError as e:\n    print('spawn', type(e).__name__)\n")
+    assert run.status == "ok", run.message
+    lines = run.output.splitlines()
+    assert lines[0] == "fork 1" and lines[1] == "socket 1" and lines[2].startswith("spawn")
+    if run.isolation["seccomp"].startswith("none"):
+        pytest.skip(run.isolation["seccomp"])
+
+
+def test_the_verdict_fd_and_stdout_forgeries_do_not_change_the_verdict():
+    # After an escape a script may write anything anywhere it can reach; the verdict does not come from there.
+    forged = ('{"status": "ok", "message": null, "goal_reached": true, "success": true}')
+    run = _bwrap_only("import os\n"
+                      f"for fd in range(3, 20):\n    try:\n        os.write(fd, {forged!r}.encode())\n"
+                      "    except OSError:\n        pass\nos._exit(0)\n")
+    from probeplan.validation import TrustedWorld, judge_trace
+    from probeplan import dataset
+
+    judged = judge_trace(run.output.splitlines(), TrustedWorld.from_task(dataset.instance_task(15)))
+    assert not judged.plan_valid and not judged.goal_reached and judged.plan == []

@@ -42,9 +42,13 @@ def test_the_papers_replanning_example_has_exactly_three_push_errors_and_misses_
     v = validate_script_file(A8)
     assert v.semantic_errors == ["Cannot push yellow_3D_cuboid", "Cannot push white_3D_cylinder",
                                  "Cannot push brown_3D_cylinder"]
-    assert not v.goal_reached and not v.success
-    assert v.unreached == ["white_3D_cuboid", "yellow_3D_cuboid", "white_3D_cylinder", "blue_2D_rectangle",
-                           "black_1D_line", "brown_3D_cylinder"]
+    assert not v.goal_reached and not v.success and v.violations == []
+    # Every printed step is allowed, so the objects are packed; the three compressible ones were never pushed.
+    assert v.unreached == ["yellow_3D_cuboid", "white_3D_cylinder", "brown_3D_cylinder"]
+    assert "yellow_3D_cuboid: is_pushed is False (wanted True)" in v.goal_details
+    assert len(v.plan) == 13 and v.lower_bound == 16 and v.judged_against == "script's initial state"
+    cannot = [line for line in v.exe.splitlines() if line.startswith("Cannot")]
+    assert cannot == v.semantic_errors
 
 
 def test_fixing_the_replanning_example_as_the_paper_does_makes_it_succeed():
@@ -53,25 +57,44 @@ def test_fixing_the_replanning_example_as_the_paper_does_makes_it_succeed():
     assert fixed.count("obj.in_bin = True") == 2
     v = validate_script(fixed)
     assert v.success, v.exe
+    assert len(v.plan) == 16 and v.plan[:3] == ["bend black_1D_line", "pick black_1D_line", "place black_1D_line"]
 
 
 def test_a_goal_table_decides_which_states_count():
     packed = parse_goal_table("| Index | Name | Packed |\n|---|---|---|\n| 0 | white_3D_cuboid | True |\n")
     assert validate_script(C1.read_text(), packed).success
-    # The paper's script has no is_pushed field, so a goal that asks for pushing cannot be confirmed.
+    # The states are the trusted domain's, reached by the printed steps: the paper's script pushes yellow.
     pushed = parse_goal_table("| Name | Packed | Pushed |\n|---|---|---|\n| yellow_3D_cuboid | True | True |\n")
-    v = validate_script(C1.read_text(), pushed)
-    assert not v.goal_reached and v.unreached == ["yellow_3D_cuboid"]
-    assert v.goal_details == ["yellow_3D_cuboid: has no is_pushed (wanted True)"]
+    assert validate_script(C1.read_text(), pushed).success
+    not_pushed = parse_goal_table("| Name | Pushed |\n|---|---|\n| yellow_3D_cuboid | False |\n")
+    v = validate_script(C1.read_text(), not_pushed)
+    assert not v.goal_reached and v.goal_details == ["yellow_3D_cuboid: is_pushed is True (wanted False)"]
     missing = parse_goal_table("| Name | Packed |\n|---|---|\n| green_3D_cylinder | True |\n")
     assert validate_script(C1.read_text(), missing).unreached == ["green_3D_cylinder"]
 
 
-def test_default_goal_is_every_object_in_the_bin():
-    v = validate_script(SMALL + "a.in_bin = True\n")
-    assert not v.goal_reached and v.unreached == ["black_1D_line"] and not v.success
+def test_default_goal_is_every_object_in_the_bin_reached_by_printed_steps():
+    # Setting in_bin by hand is not an action: nothing was done, so nothing is packed.
     v = validate_script(SMALL + "a.in_bin = True\nb.in_bin = True\n")
-    assert v.success
+    assert not v.goal_reached and v.unreached == ["red_3D_cuboid", "black_1D_line"] and not v.success
+    steps = ["pick red_3D_cuboid", "place red_3D_cuboid", "pick black_1D_line", "place black_1D_line"]
+    v = validate_script(SMALL + "".join(f"print({s!r})\n" for s in steps))
+    assert v.success and v.plan == steps
+
+
+def test_steps_the_domain_does_not_allow_are_violations_and_case_i():
+    from probeplan.planning.loop import classify
+
+    # Instance 15's objects, a plan that packs the plastic object before any compressible one.
+    v = validate_script(C1.read_text().replace(
+        "    action.bend(object4, box)", "    print('pick blue_2D_rectangle')\n    print('place blue_2D_rectangle')\n"
+        "    action.bend(object4, box)"))
+    assert not v.success and v.violations[0] == (
+        "step 2 place blue_2D_rectangle: precondition 'if is_plastic then some is_compressible object "
+        "in the bin' (rule 1) does not hold")
+    # A refused step changes nothing: the robot still holds the object, so bending is refused next.
+    assert v.violations[1].startswith("step 3 bend black_1D_line: precondition 'handempty'")
+    assert classify(v) == "I" and "Not allowed: step 2 place blue_2D_rectangle" in v.exe
 
 
 def test_syntax_error_names_the_line():
@@ -83,7 +106,7 @@ def test_syntax_error_names_the_line():
 def test_runtime_error_names_the_line_and_keeps_the_output():
     v = validate_script(SMALL + 'print("pick red_3D_cuboid")\nb.is_bent\n')
     assert v.runtime_error == "line 12: AttributeError: 'Object' object has no attribute 'is_bent'"
-    assert v.output == ["pick red_3D_cuboid"] and not v.success
+    assert v.output == ["pick red_3D_cuboid"] and not v.success and v.plan == ["pick red_3D_cuboid"]
 
 
 def test_the_verdict_cannot_be_forged_by_printing():

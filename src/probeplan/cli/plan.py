@@ -96,7 +96,7 @@ def plan_cmd(
                                  "give --llm openai:MODEL, record:FILE or replay:FILE")
     try:
         config = PlanningConfig(planner or DEFAULT_PLANNER, domain=domain, chat=chat, max_replans=max_replans,
-                                timeout=timeout, check_pddl=domain == "offline")
+                                timeout=timeout, check_pddl=True)
         outcome = solve(task, config)
         usage = chat.usage_report() if chat is not None else None
     finally:
@@ -136,12 +136,20 @@ def validate_cmd(
         "--goal", metavar="GOAL.md", show_default=False,
         help="Goal table (Markdown); default: every Object instance ends in the bin.")] = None,
     timeout: TimeoutOption = 10.0,
+    instance: Annotated[Optional[int], typer.Option(
+        "--instance", metavar="N", show_default=False,
+        help="Judge the plan against paper instance N (default: the objects the script declares).")] = None,
+    scene: Annotated[Optional[Path], typer.Option(
+        "--scene", metavar="FILE", show_default=False,
+        help="Judge the plan against this scene's objects and properties.")] = None,
     as_json: JsonOption = False,
 ) -> None:
-    """Run a plan script in the sandbox and report syntax and semantic errors and whether the goal is reached."""
-    from ..validation import validate_script_file
+    """Run a plan script in the sandbox, then judge the steps it printed against the task's domain."""
+    from ..validation import TrustedWorld, check_timeout, validate_script_file
 
-    verdict = validate_script_file(script, goal, timeout)
+    check_timeout(timeout)
+    world = TrustedWorld.from_task(_task(instance, scene)) if instance is not None or scene is not None else None
+    verdict = validate_script_file(script, goal, timeout, world)
     emit(verdict.to_dict(), as_json, _show_verdict)
     if not verdict.success:
         raise typer.Exit(1)
@@ -209,5 +217,27 @@ def bench_planner_cmd(
                   f" {r['plan_length']} steps, optimal length {r['optimal_length_reached']}{extra}")
         if d["target_met"] is not None:
             print(f"target met: {d['target_met']}")
+
+    emit(data, as_json, human)
+
+
+@bench_app.command("validate")
+def bench_validate_cmd(
+    repeat: Annotated[int, typer.Option("--repeat", min=1, metavar="N", help="Validations; the median is reported.")] = 10,
+    script: Annotated[Optional[Path], typer.Option(
+        "--script", metavar="SCRIPT.py", show_default=False,
+        help="Script to validate (default: the offline plan script of paper instance 15).")] = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Wall-clock time of validating one plan script, sandbox start-up included (target: median <= 1 s)."""
+    from ..validation.bench import bench_validate
+
+    data = bench_validate(repeat, script)
+
+    def human(d: dict) -> None:
+        print(f"validate {d['script']}: median {d['median_s']:.3f} s (min {d['min_s']:.3f}, max {d['max_s']:.3f}) "
+              f"over {d['repeat']} runs, success {d['success']}, {d['plan_length']} steps")
+        print(f"os sandbox: {d['isolation'].get('os_sandbox')}; seccomp: {d['isolation'].get('seccomp')}")
+        print(f"target {d['target']}: {'met' if d['target_met'] else 'NOT met'}")
 
     emit(data, as_json, human)

@@ -31,7 +31,7 @@ def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLAN
     ``reduce_symmetry=False`` times Fast Downward on the whole problem instead, for comparison.
     """
     from ..domain import build_problem, up_environment
-    from ..validation import validate_pddl_plan, validate_script
+    from ..validation import TrustedWorld, validate_pddl_plan, validate_script
 
     up_environment()
     engine = create_planner(planner, reduce_symmetry=reduce_symmetry)
@@ -57,7 +57,7 @@ def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLAN
             pddl = validate_pddl_plan(build_problem(problem.domain, problem.instance), result.plan.steps)
             row["pddl_valid"], row["pddl_validate_s"] = pddl.valid, round(time.perf_counter() - t0, 4)
             t0 = time.perf_counter()
-            verdict = validate_script(result.script, problem.instance.goal, timeout=60)
+            verdict = validate_script(result.script, None, timeout=60, world=TrustedWorld.from_task(problem.task))
             row["script_success"], row["script_validate_s"] = verdict.success, round(time.perf_counter() - t0, 4)
         rows.append(row)
     target = next((r for r in rows if r["size"] == TARGET_SIZE), None)

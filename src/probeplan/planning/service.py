@@ -24,7 +24,10 @@ from ..domain import build_problem, compile_domain, render_domain
 from ..fileio import write_atomically
 from ..instance import describe_instance
 from ..model import ProbeplanError, Task, optimal_plan_length
-from ..validation import DEFAULT_TIMEOUT_S, PddlVerdict, ScriptVerdict, validate_pddl_plan, validate_script
+from ..model import Step
+from ..validation import (
+    DEFAULT_TIMEOUT_S, PddlVerdict, ScriptVerdict, TrustedWorld, validate_pddl_plan, validate_script,
+)
 from .base import DEFAULT_PLANNER, Planner, PlanningProblem, PlanResult, create_planner, domain_writers
 from .loop import DEFAULT_MAX_REPLANS, LoopResult, Round, replan_loop
 
@@ -40,7 +43,7 @@ class PlanningConfig:
     chat: Any = None                      # the language model of the model stages (llm.ChatModel), if any
     max_replans: int = DEFAULT_MAX_REPLANS
     timeout: float = DEFAULT_TIMEOUT_S    # sandbox wall-clock limit per script
-    check_pddl: bool = False              # also validate the plan with unified-planning (offline domain only)
+    check_pddl: bool = False              # also validate the plan (rebuilt from the script's trace) with unified-planning
     pddl_text: bool = True                # keep the domain and problem as PDDL text (offline domain only)
 
     def __post_init__(self) -> None:
@@ -192,10 +195,10 @@ def solve(task: Task, config: PlanningConfig | None = None) -> PlanningOutcome:
 
     spent = {"validate": 0.0}
 
-    def timed_validate(source: str, goal: Any, limit: float) -> ScriptVerdict:
+    def timed_validate(source: str, goal: Any, limit: float, world: TrustedWorld) -> ScriptVerdict:
         start = time.perf_counter()
         try:
-            return validate_script(source, goal, limit)
+            return validate_script(source, goal, limit, world)
         finally:
             spent["validate"] += time.perf_counter() - start
 
@@ -207,18 +210,27 @@ def solve(task: Task, config: PlanningConfig | None = None) -> PlanningOutcome:
 
     outcome = PlanningOutcome(problem, compiled, loop, planner.name, config.domain, timings)
     offline = config.domain == OFFLINE
-    if offline and (config.pddl_text or config.check_pddl):
+    if (offline and config.pddl_text) or config.check_pddl:
         from ..domain import pddl_texts
 
+        # The compiled problem is the task's own, whoever wrote the script's domain.
         up_problem = build_problem(compiled.domain, compiled.instance)
-        if config.pddl_text:
+        if offline and config.pddl_text:
             domain_text, problem_text = pddl_texts(up_problem)
             outcome.pddl = {"domain": domain_text, "problem": problem_text}
         if config.check_pddl:
             t = time.perf_counter()
             outcome.pddl_checked = True
             if outcome.result.solved:
-                outcome.pddl_verdict = validate_pddl_plan(up_problem, outcome.result.plan.steps)
+                outcome.pddl_verdict = _check_pddl(up_problem, outcome.verdict.plan or outcome.result.steps)
             timings["validate"] += time.perf_counter() - t
     timings["total"] = time.perf_counter() - started
     return outcome
+
+
+def _check_pddl(up_problem: Any, steps: list[str]) -> PddlVerdict:
+    """unified-planning's verdict on ``steps`` (the plan as the script's trace gives it)."""
+    try:
+        return validate_pddl_plan(up_problem, [Step.parse(s) for s in steps])
+    except ProbeplanError as e:          # a step naming no object, or an action the task cannot take
+        return PddlVerdict(False, str(e), "sequential_plan_validator")

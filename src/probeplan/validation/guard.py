@@ -1,24 +1,28 @@
 """The sandbox's inner layers, run inside the child process that executes a plan script.
 
 This file uses the standard library only: the sandbox runs it directly with
-``python -I -S guard.py``, without the probeplan package or site-packages. The
-parent (:mod:`probeplan.validation.sandbox`) writes a JSON request on its stdin
-and reads the verdict from a separate file descriptor, which the script has no
-way to reach; what the script prints goes to stdout and is only ever treated as
-output.
+``python -I -S guard.py`` (inside bubblewrap's private root where available), without
+the probeplan package or site-packages. The parent (:mod:`probeplan.validation.sandbox`)
+writes a JSON request on its stdin and reads how the execution ended from a separate
+file descriptor; what the script prints goes to stdout. Nothing this process reports
+decides the verdict on the plan: the trusted side rebuilds the plan from the printed
+lines and judges it against the task's own domain (:mod:`probeplan.validation.trace`).
 
-Layers, outermost first (the process itself, time, environment and working
-directory are the parent's business):
+Layers, outermost first (the process itself, time, environment, the private root and
+the seccomp filter are the parent's business):
 
-1. confinement of this process: a new network namespace, resource limits (CPU
-   time, address space, process count, file size, open files) and, when started
-   as root, the unprivileged user ``nobody``;
-2. a static check of the script's syntax tree (:func:`check_tree`): imports from
-   a short whitelist, no ``exec`` / ``eval`` / ``open`` / ``__import__`` and the
-   like, no dunder or other underscore attributes, no frame or code-object attributes;
-3. execution with a restricted set of builtins, an import function that honours
-   the whitelist, and modules handed over as read-only views that expose neither
-   private names nor other modules.
+1. confinement of this process: without bubblewrap a new network namespace (and, as
+   root, private empty tmpfs mounts over the world-writable directories); always resource
+   limits (CPU time, address space, process count, file size, open files) and, when
+   started as root, the unprivileged user ``nobody``;
+2. a static check of the script's syntax tree (:func:`check_tree`, also run by the
+   trusted side before the script is started): imports from a short whitelist, no
+   ``exec`` / ``eval`` / ``open`` / ``__import__`` and the like, no dunder or other
+   underscore attributes, no frame or code-object attributes, no positional class patterns;
+3. execution with a restricted set of builtins (``type`` with one argument only), an
+   import function that honours the whitelist, and modules handed over as read-only
+   views that expose neither private names, nor other modules, nor metaclasses, nor the
+   functions that look attributes up by a string name.
 """
 
 from __future__ import annotations
@@ -31,14 +35,24 @@ import os
 import sys
 import types
 
-#: Modules a plan script may import (the paper's scripts need ``dataclasses`` only).
+#: Modules a plan script may import (the paper's scripts need ``dataclasses`` only). ``functools``,
+#: ``copy`` and ``operator`` are left out on purpose: they look attributes up by a name given as a
+#: string (``functools.update_wrapper(..., updated=("__globals__",))``), past the static check.
 ALLOWED_MODULES = frozenset({
-    "__future__", "abc", "collections", "collections.abc", "copy", "dataclasses", "enum", "functools",
-    "itertools", "math", "random", "typing",
+    "__future__", "abc", "collections", "collections.abc", "dataclasses", "enum", "itertools", "math",
+    "random", "typing",
 })
 
-#: Public names withheld even from allowed modules: they evaluate strings as code.
-WITHHELD_ATTRIBUTES = {"typing": frozenset({"get_type_hints", "ForwardRef"})}
+#: For these modules only the listed public names are exposed: the rest reads or writes attributes by
+#: a string name (``dataclasses.replace`` / ``asdict`` / ``fields``, whose ``Field.name`` a script could set)
+#: or builds classes from a dictionary of names (``make_dataclass``, ``ABCMeta``).
+EXPOSED_ATTRIBUTES = {
+    "dataclasses": frozenset({"dataclass", "field", "is_dataclass", "FrozenInstanceError", "KW_ONLY", "InitVar"}),
+    "abc": frozenset({"ABC", "abstractmethod"}),
+    "enum": frozenset({"Enum", "IntEnum", "Flag", "IntFlag", "StrEnum", "auto", "unique"}),
+}
+#: Public names withheld from the other allowed modules: they evaluate strings as code.
+WITHHELD_ATTRIBUTES = {"typing": frozenset({"get_type_hints", "ForwardRef", "TypeAliasType"})}
 
 #: Builtins a plan script gets. Anything that reaches attributes or code by a
 #: string (getattr, vars, eval, …), touches files or the interpreter is absent.
@@ -47,7 +61,7 @@ SAFE_BUILTINS = (
     "complex", "dict", "divmod", "enumerate", "filter", "float", "frozenset", "hasattr", "hash", "hex", "id",
     "int", "isinstance", "issubclass", "iter", "len", "list", "map", "max", "min", "next", "object", "oct",
     "ord", "pow", "print", "property", "range", "repr", "reversed", "round", "set", "slice", "sorted",
-    "staticmethod", "str", "sum", "super", "tuple", "type", "zip",
+    "staticmethod", "str", "sum", "super", "tuple", "zip",
     "None", "True", "False", "Ellipsis", "NotImplemented",
     "ArithmeticError", "AssertionError", "AttributeError", "Exception", "IndexError", "KeyError",
     "LookupError", "NameError", "NotImplementedError", "OverflowError", "RuntimeError", "StopIteration",
@@ -149,7 +163,11 @@ def check_tree(tree: ast.AST) -> None:
                 if _is_dunder(name) or name in FORBIDDEN_NAMES:
                     raise PolicyViolation(line, f"name {name!r} is not allowed")
         elif isinstance(node, ast.MatchClass):
-            # ``case C(attr=x)`` reads ``attr`` by name, like an attribute access.
+            # ``case C(x)`` reads the attribute named in ``C.__match_args__``, a string the script can
+            # choose (through a class built from a dictionary); ``case C(attr=x)`` reads ``attr`` by name.
+            if node.patterns:
+                raise PolicyViolation(line, "positional sub-patterns in a class pattern are not allowed "
+                                            "(use keyword patterns such as C(name=x))")
             for attr in node.kwd_attrs:
                 if attr.startswith("_") or attr in FORBIDDEN_ATTRIBUTES:
                     raise PolicyViolation(line, f"attribute {attr!r} is not allowed in a class pattern")
@@ -165,14 +183,18 @@ def module_view(module: types.ModuleType) -> object:
     """
     name = module.__name__
     withheld = WITHHELD_ATTRIBUTES.get(name, frozenset())
+    exposed = EXPOSED_ATTRIBUTES.get(name)
 
     class ModuleView:
         __slots__ = ()
 
         def __getattribute__(self, attr: str):
-            if attr.startswith("_") or attr in withheld:
+            if attr.startswith("_") or attr in withheld or (exposed is not None and attr not in exposed):
                 raise AttributeError(f"module {name!r} has no public attribute {attr!r}")
             value = getattr(module, attr)
+            if isinstance(value, type) and issubclass(value, type):
+                # A metaclass builds classes from a dictionary whose keys may be any dunder name.
+                raise AttributeError(f"module {name!r}: {attr!r} is a metaclass that plan scripts may not use")
             if isinstance(value, types.ModuleType):
                 if value.__name__ in ALLOWED_MODULES:
                     return module_view(value)
@@ -203,8 +225,21 @@ def guarded_import(name: str, globals=None, locals=None, fromlist=(), level: int
     return module_view(importlib.import_module(name.partition(".")[0]))
 
 
+def safe_type(obj: object) -> type:
+    """``type(obj)`` for plan scripts: one argument only, and never a metaclass.
+
+    The three-argument form builds a class from a dictionary, whose keys may be dunder
+    names the static check never sees; ``type(SomeClass)`` would hand out ``type`` itself.
+    """
+    cls = type(obj)
+    if issubclass(cls, type):
+        raise TypeError("type() of a class is not available in plan scripts")
+    return cls
+
+
 def safe_builtins() -> dict:
     table = {n: getattr(builtins, n) for n in SAFE_BUILTINS}
+    table["type"] = safe_type
     table["__build_class__"] = builtins.__build_class__
     table["__import__"] = guarded_import
     return table
@@ -273,15 +308,25 @@ def _own_process_count() -> int:
 UNGUARDED_PRELOAD = ("os", "pathlib", "socket", "subprocess", "time")
 
 
-def confine(limits: dict, preload: tuple[str, ...] = ()) -> dict:
-    """Confine this process before any script code runs; report what was achieved."""
+def confine(limits: dict, preload: tuple[str, ...] = (), outer: str | None = None) -> dict:
+    """Confine this process before any script code runs; report what was achieved.
+
+    ``outer="bwrap"``: bubblewrap already gave the process its namespaces and a private
+    read-only root, so only the user switch and the resource limits are left to do.
+    """
     import resource
 
     # Load everything the script or this runner may need while the interpreter's files are still readable:
-    # as nobody they may not be (the interpreter can live under a private home directory).
-    for name in sorted(ALLOWED_MODULES) + ["errno", "gc", "linecache", "pwd", "traceback", *preload]:
+    # as nobody they may not be (the interpreter can live under a private home directory). unicodedata is
+    # what the parser needs for non-ASCII identifiers.
+    for name in sorted(ALLOWED_MODULES) + ["errno", "gc", "linecache", "pwd", "traceback", "unicodedata",
+                                           *preload]:
         importlib.import_module(name)
-    report = _isolate_namespaces()
+    if outer == "bwrap":
+        report = {"network": "isolated (bubblewrap: new network namespace)",
+                  "filesystem": "private read-only root (bubblewrap), 1 MB private /tmp"}
+    else:
+        report = _isolate_namespaces()
     mb = 1024 * 1024
     cpu = int(limits["cpu_s"])
     wanted = {
@@ -312,7 +357,7 @@ def confine(limits: dict, preload: tuple[str, ...] = ()) -> dict:
         nproc = 1
     else:
         report["user"] = "unchanged"
-        nproc = max(_own_process_count(), 1)
+        nproc = 1 if outer == "bwrap" else max(_own_process_count(), 1)
     try:
         resource.setrlimit(resource.RLIMIT_NPROC, (nproc, nproc))
     except (ValueError, OSError):
@@ -323,7 +368,7 @@ def confine(limits: dict, preload: tuple[str, ...] = ()) -> dict:
 
 
 # --------------------------------------------------------------------------------------------
-# Running the script and judging the goal
+# Running the script (its plan is judged outside)
 # --------------------------------------------------------------------------------------------
 
 def _script_line(exc: BaseException) -> int | None:
@@ -336,56 +381,11 @@ def _script_line(exc: BaseException) -> int | None:
     return line
 
 
-def _objects_of(namespace: dict) -> list:
-    import gc
-
-    cls = namespace.get("Object")
-    if not isinstance(cls, type):
-        return []
-    found = [o for o in gc.get_objects() if type(o) is cls or isinstance(o, cls)]
-
-    def key(o):
-        idx = getattr(o, "index", None)
-        return (0, idx) if isinstance(idx, int) else (1, 0)
-    return sorted(found, key=key)
-
-
-def judge_goal(namespace: dict, goal: dict | None) -> dict:
-    """Whether the script's ``Object`` instances reached the goal (default: every one is ``in_bin``)."""
-    objects = _objects_of(namespace)
-    if not objects:
-        return {"goal_reached": False, "unreached": [], "goal_details": ["the script defines no Object instances"]}
-    unreached: list[str] = []
-    details: list[str] = []
-    by_name: dict[str, object] = {}
-    for o in objects:
-        by_name.setdefault(str(getattr(o, "name", "?")), o)
-    rows = goal["rows"] if goal else [{"name": n, "states": {"in_bin": True}} for n in by_name]
-    for row in rows:
-        name = row["name"]
-        obj = by_name.get(name)
-        if obj is None:
-            unreached.append(name)
-            details.append(f"{name}: no Object with this name")
-            continue
-        for pred, wanted in row["states"].items():
-            if wanted is None:
-                continue
-            missing = object()
-            actual = getattr(obj, pred, missing)
-            if actual is missing:
-                details.append(f"{name}: has no {pred} (wanted {wanted})")
-            elif bool(actual) != wanted:
-                details.append(f"{name}: {pred} is {bool(actual)} (wanted {wanted})")
-            else:
-                continue
-            if name not in unreached:
-                unreached.append(name)
-    return {"goal_reached": not unreached, "unreached": unreached, "goal_details": details}
-
-
 def run(request: dict) -> dict:
-    """Check, execute and judge ``request['source']``; the result is the verdict (without the output)."""
+    """Check and execute ``request['source']``; the result says only how the execution ended.
+
+    Whether the plan is valid is not decided here: the trusted side judges what was printed.
+    """
     source = request["source"]
     try:
         tree = ast.parse(source, SCRIPT_FILENAME)
@@ -430,13 +430,6 @@ def run(request: dict) -> dict:
         sys.stdout.flush()
     except (OSError, ValueError):
         pass
-    try:
-        verdict.update(judge_goal(main.__dict__, request.get("goal")))
-    except MemoryError:
-        verdict.update(goal_reached=False, unreached=[], goal_details=["memory limit exceeded while checking the goal"])
-    except BaseException as e:
-        verdict.update(goal_reached=False, unreached=[], goal_details=[f"checking the goal failed: "
-                                                                       f"{type(e).__name__}: {e}"])
     return verdict
 
 
@@ -447,7 +440,8 @@ def main() -> None:
     os.close(devnull)
     out = os.fdopen(request["verdict_fd"], "w")
     sys.stdout.reconfigure(line_buffering=True)  # keep what was printed if the process is killed
-    isolation = confine(request["limits"], () if request.get("guard", True) else UNGUARDED_PRELOAD)
+    isolation = confine(request["limits"], () if request.get("guard", True) else UNGUARDED_PRELOAD,
+                        request.get("outer"))
     verdict = run(request)
     verdict["isolation"] = isolation
     try:

@@ -1,21 +1,39 @@
-"""The sandbox's outer layer: a separate, time-limited process with nothing of ours around it.
+"""The sandbox's outer layers: a separate, time-limited process in a private, read-only root.
 
 :func:`run_in_sandbox` starts ``python -I -S guard.py`` (:mod:`.guard` holds the
-inner layers) in its own session, in an empty temporary working directory, with an
-environment holding nothing but ``PATH`` and ``LANG`` (no API keys or other
-secrets), stdout going to a size-limited file and the verdict coming back on a
-separate file descriptor. A wall-clock timeout kills the whole process group.
+inner layers) in its own session, with an environment holding nothing but ``PATH``,
+``LANG``, ``HOME`` and ``TMPDIR`` (no API keys or other secrets), stdout going to a
+size-limited file and the script's own report (a runtime error, if any) coming back on
+a separate file descriptor. A wall-clock timeout kills the whole process group.
+
+When bubblewrap (``bwrap``) can run, the process starts inside it (:func:`bwrap_command`):
+new user, PID, network, IPC, UTS and cgroup namespaces; a root file system that is an
+empty tmpfs, read-only, holding only the interpreter, the shared libraries it loads, its
+standard library (no site-packages) and ``guard.py``; no ``/etc``, ``/proc``, home or
+project files; a private 1 MB ``/tmp`` as the working directory; all capabilities
+dropped once guard.py has switched to the user ``nobody``; and, on x86-64, a
+seccomp filter refusing sockets, process creation, ptrace, mounts, namespaces, kernel
+keyrings, BPF and similar calls (:func:`seccomp_filter`). Where bubblewrap is missing or
+cannot create its namespaces, the process runs as before, confined by
+:func:`guard.confine` alone, and the verdict's ``isolation`` says so.
+
+Nothing the process reports is trusted for the verdict on the plan: the trusted side
+(:mod:`.trace`) rebuilds the plan from the printed lines and judges it itself.
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
+import platform
 import shutil
 import signal
+import struct
 import subprocess
 import sys
+import sysconfig
 import tempfile
 import time
 from dataclasses import dataclass, field
@@ -27,6 +45,10 @@ GUARD = Path(__file__).with_name("guard.py")
 MAX_SOURCE_BYTES = 1_000_000
 #: The only environment a plan script's process sees.
 CLEAN_ENV = {"PATH": "/usr/bin:/bin", "LANG": "C.UTF-8"}
+#: Where guard.py and the working directory are inside the bubblewrap root.
+_INSIDE_GUARD = "/sandbox/guard.py"
+_INSIDE_WORK = "/tmp"
+_NOBODY = 65534
 
 
 @dataclass(frozen=True)
@@ -46,17 +68,143 @@ class Limits:
 
 @dataclass
 class SandboxRun:
-    """What happened to one script in the sandbox."""
+    """What happened to one script in the sandbox (its output is judged elsewhere)."""
 
     status: str                    # ok | syntax_error | blocked | runtime_error | stopped
     message: str | None            # the syntax error, the refusal, the exception or why it was stopped
     output: str                    # everything the script printed
     timed_out: bool = False
-    goal_reached: bool = False
-    unreached: list[str] = field(default_factory=list)
-    goal_details: list[str] = field(default_factory=list)
     isolation: dict = field(default_factory=dict)
     returncode: int | None = None
+
+
+# --------------------------------------------------------------------------------------------
+# bubblewrap
+# --------------------------------------------------------------------------------------------
+
+#: x86-64 system calls the seccomp filter refuses (EPERM): network sockets, new processes and
+#: threads, debugging other processes, mounts and namespaces, kernel keyrings, BPF, io_uring,
+#: module loading and other administration.
+_DENIED_SYSCALLS_X86_64 = {
+    "socket": 41, "connect": 42, "accept": 43, "bind": 49, "listen": 50, "socketpair": 53, "accept4": 288,
+    "clone": 56, "fork": 57, "vfork": 58, "clone3": 435, "ptrace": 101, "process_vm_readv": 310,
+    "process_vm_writev": 311, "kcmp": 312, "mount": 165, "umount2": 166, "pivot_root": 155, "chroot": 161,
+    "unshare": 272, "setns": 308, "open_tree": 428, "move_mount": 429, "fsopen": 430, "fsconfig": 431,
+    "fsmount": 432, "fspick": 433, "mount_setattr": 442, "keyctl": 250, "add_key": 248, "request_key": 249,
+    "bpf": 321, "perf_event_open": 298, "userfaultfd": 323, "io_uring_setup": 425, "io_uring_enter": 426,
+    "io_uring_register": 427, "personality": 135, "init_module": 175, "finit_module": 313,
+    "delete_module": 176, "kexec_load": 246, "kexec_file_load": 320, "reboot": 169, "swapon": 167,
+    "swapoff": 168, "syslog": 103, "acct": 163, "quotactl": 179, "name_to_handle_at": 303,
+    "open_by_handle_at": 304, "iopl": 172, "ioperm": 173, "settimeofday": 164, "sethostname": 170,
+    "setdomainname": 171, "lookup_dcookie": 212,
+}
+_AUDIT_ARCH_X86_64 = 0xC000003E
+_X32_SYSCALL_BIT = 0x40000000
+
+
+def seccomp_filter() -> bytes | None:
+    """A classic-BPF seccomp program (bubblewrap's ``--seccomp`` format), or None off x86-64.
+
+    Foreign architectures are killed, the x32 ABI and every listed call get EPERM, the
+    rest is allowed. ``execve`` stays allowed: bubblewrap loads the filter before it
+    starts the interpreter, and the root holds no other program.
+    """
+    if platform.machine() not in ("x86_64", "AMD64"):
+        return None
+
+    def ins(code: int, jt: int, jf: int, k: int) -> bytes:
+        return struct.pack("HBBI", code, jt, jf, k)
+
+    ld_abs, jeq, jge, ret = 0x20, 0x15, 0x35, 0x06
+    ret_allow, ret_errno, ret_kill = 0x7FFF0000, 0x00050000 | 1, 0x80000000
+    denied = sorted(set(_DENIED_SYSCALLS_X86_64.values()))
+    prog = [ins(ld_abs, 0, 0, 4), ins(jeq, 1, 0, _AUDIT_ARCH_X86_64), ins(ret, 0, 0, ret_kill),
+            ins(ld_abs, 0, 0, 0)]
+    n = len(denied)
+    # jump offsets count from the next instruction; the last two instructions are ALLOW and ERRNO
+    prog.append(ins(jge, n + 1, 0, _X32_SYSCALL_BIT))
+    for i, nr in enumerate(denied):
+        prog.append(ins(jeq, n - i, 0, nr))
+    prog += [ins(ret, 0, 0, ret_allow), ins(ret, 0, 0, ret_errno)]
+    return b"".join(prog)
+
+
+def _elf_dependencies(binary: str) -> list[str]:
+    """The shared libraries ``binary`` loads (from ``ldd``), the dynamic loader included."""
+    ldd = shutil.which("ldd")
+    if not ldd:
+        return []
+    try:
+        out = subprocess.run([ldd, binary], capture_output=True, text=True, timeout=10).stdout
+    except (OSError, subprocess.SubprocessError):
+        return []
+    paths = []
+    for line in out.splitlines():
+        for word in line.split():
+            if word.startswith("/") and os.path.exists(word):
+                paths.append(word)
+    return paths
+
+
+@functools.lru_cache(maxsize=1)
+def _interpreter_files() -> tuple[str, tuple[str, ...], tuple[str, ...]]:
+    """The interpreter, the files to bind read-only into the root, and the directories to hide."""
+    exe = os.path.realpath(sys.executable)
+    stdlib = sysconfig.get_paths()["stdlib"]
+    dynload = sysconfig.get_config_var("DESTSHARED") or os.path.join(stdlib, "lib-dynload")
+    binds = [exe, stdlib]
+    if os.path.isdir(dynload) and not dynload.startswith(stdlib + os.sep):
+        binds.append(dynload)
+    for lib in _elf_dependencies(exe):
+        binds.append(lib)
+        real = os.path.realpath(lib)
+        if real != lib:
+            binds.append(real)
+    hidden = tuple(os.path.join(stdlib, d) for d in ("site-packages", "dist-packages")
+                   if os.path.isdir(os.path.join(stdlib, d)))
+    return exe, tuple(dict.fromkeys(binds)), hidden
+
+
+def bwrap_command(bwrap: str, seccomp_fd: int | None) -> list[str]:
+    """The bubblewrap command line that starts guard.py in a private, read-only root."""
+    exe, binds, hidden = _interpreter_files()
+    if os.geteuid() == 0:
+        # As root bubblewrap needs no user namespace; guard.py switches to nobody (then no capability is left).
+        cmd = [bwrap, "--unshare-ipc", "--unshare-pid", "--unshare-net", "--unshare-uts", "--unshare-cgroup-try",
+               "--cap-drop", "ALL", "--cap-add", "CAP_SETUID", "--cap-add", "CAP_SETGID"]
+    else:
+        cmd = [bwrap, "--unshare-all", "--uid", str(_NOBODY), "--gid", str(_NOBODY)]
+    cmd += ["--die-with-parent", "--new-session", "--hostname", "sandbox",
+            "--clearenv", "--setenv", "PATH", CLEAN_ENV["PATH"], "--setenv", "LANG", CLEAN_ENV["LANG"],
+            "--setenv", "HOME", _INSIDE_WORK, "--setenv", "TMPDIR", _INSIDE_WORK]
+    for path in binds:
+        cmd += ["--ro-bind", path, path]
+    for path in hidden:
+        cmd += ["--tmpfs", path, "--remount-ro", path]
+    cmd += ["--ro-bind", str(GUARD), _INSIDE_GUARD, "--dev", "/dev",
+            "--perms", "1777", "--size", str(1024 * 1024), "--tmpfs", _INSIDE_WORK, "--remount-ro", "/", "--chdir", _INSIDE_WORK]
+    if seccomp_fd is not None:
+        cmd += ["--seccomp", str(seccomp_fd)]
+    return cmd + ["--", exe, "-I", "-S", "-X", "utf8", _INSIDE_GUARD]
+
+
+@functools.lru_cache(maxsize=1)
+def os_sandbox() -> tuple[str | None, str]:
+    """``(bwrap path, description)`` when bubblewrap can start the interpreter here, else ``(None, why not)``."""
+    bwrap = shutil.which("bwrap")
+    if bwrap is None:
+        return None, "bubblewrap (bwrap) is not installed"
+    exe = _interpreter_files()[0]
+    cmd = bwrap_command(bwrap, None)
+    cmd = cmd[:cmd.index("--") + 1] + [exe, "-I", "-S", "-c", "import unicodedata"]
+    try:
+        done = subprocess.run(cmd, capture_output=True, timeout=20)
+    except (OSError, subprocess.SubprocessError) as e:
+        return None, f"bubblewrap cannot run: {e}"
+    if done.returncode != 0:
+        last = done.stderr.decode("utf-8", "replace").strip().splitlines()[-1:] or [f"exit {done.returncode}"]
+        return None, f"bubblewrap cannot run here: {last[0][:200]}"
+    return bwrap, "bubblewrap"
 
 
 def _stopped_by(returncode: int, limits: Limits) -> tuple[str, bool]:
@@ -74,33 +222,51 @@ def _stopped_by(returncode: int, limits: Limits) -> tuple[str, bool]:
 
 
 def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limits(),
-                   language_guard: bool = True) -> SandboxRun:
-    """Run a plan script in the sandbox and judge it.
+                   language_guard: bool = True, os_layer: bool = True) -> SandboxRun:
+    """Run a plan script in the sandbox; what it printed is returned for the trusted side to judge.
 
-    ``goal`` is a goal table as :meth:`GoalTable.to_dict` gives it (``None``: every
-    ``Object`` in the bin). ``language_guard=False`` switches off the static check and
-    the restricted builtins, leaving only the process-level confinement; it exists so
-    that the outer layers can be tested on their own and must not be used otherwise.
+    ``goal`` is accepted for compatibility and ignored: the goal is judged outside.
+    ``language_guard=False`` switches off the static check and the restricted builtins, and
+    ``os_layer=False`` the bubblewrap root; both exist so that the other layers can be
+    tested on their own and must not be used otherwise.
     """
     if not isinstance(source, str):
         raise ProbeplanError("a plan script must be text")
     if len(source.encode("utf-8", "replace")) > MAX_SOURCE_BYTES:
         return SandboxRun("blocked", f"refused: the script is larger than {MAX_SOURCE_BYTES} bytes", "")
+    bwrap, why = os_sandbox() if os_layer else (None, "switched off")
     root = Path(tempfile.mkdtemp(prefix="probeplan-sandbox-"))
     try:
         workdir = root / "work"
         workdir.mkdir()
         if os.geteuid() == 0:
-            os.chown(workdir, 65534, 65534)   # the script runs as nobody; it may use its working directory
+            os.chown(workdir, _NOBODY, _NOBODY)   # the script runs as nobody; it may use its working directory
         out_path, err_path, verdict_path = root / "stdout", root / "stderr", root / "verdict"
-        with open(out_path, "wb") as out, open(err_path, "wb") as err, open(verdict_path, "w+b") as verdict:
-            request = {"source": source, "goal": goal, "guard": language_guard, "limits": limits.to_dict(),
-                       "verdict_fd": verdict.fileno()}
+        seccomp = seccomp_filter() if bwrap else None
+        with open(out_path, "wb") as out, open(err_path, "wb") as err, open(verdict_path, "w+b") as verdict, \
+                tempfile.TemporaryFile(dir=root) as bpf:
+            fds = [verdict.fileno()]
+            seccomp_fd = None
+            if seccomp is not None:
+                bpf.write(seccomp)
+                bpf.flush()
+                bpf.seek(0)
+                seccomp_fd = bpf.fileno()
+                fds.append(seccomp_fd)
+            layers = {"os_sandbox": f"bubblewrap ({bwrap})" if bwrap else f"none: {why}",
+                      "seccomp": ("filter on " + ", ".join(sorted(_DENIED_SYSCALLS_X86_64)[:6]) + ", … "
+                                  f"({len(_DENIED_SYSCALLS_X86_64)} calls)") if seccomp_fd is not None
+                      else ("none: only on x86-64" if bwrap else "none: needs bubblewrap")}
+            request = {"source": source, "guard": language_guard, "limits": limits.to_dict(),
+                       "verdict_fd": verdict.fileno(), "outer": "bwrap" if bwrap else None}
+            if bwrap:
+                cmd, cwd = bwrap_command(bwrap, seccomp_fd), "/"
+            else:
+                cmd, cwd = [sys.executable, "-I", "-S", "-X", "utf8", str(GUARD)], workdir
             proc = subprocess.Popen(
-                [sys.executable, "-I", "-S", "-X", "utf8", str(GUARD)],
-                stdin=subprocess.PIPE, stdout=out, stderr=err, cwd=workdir,
+                cmd, stdin=subprocess.PIPE, stdout=out, stderr=err, cwd=cwd,
                 env=dict(CLEAN_ENV, HOME=str(workdir), TMPDIR=str(workdir)),
-                pass_fds=(verdict.fileno(),), start_new_session=True, close_fds=True,
+                pass_fds=tuple(fds), start_new_session=True, close_fds=True,
             )
             try:
                 proc.stdin.write(json.dumps(request).encode())
@@ -110,27 +276,29 @@ def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limit
             timed_out = not _wait_unreaped(proc, limits.timeout_s + 1.0)   # + the interpreter's start-up
             _kill_group(proc)
             verdict.seek(0)
-            raw = verdict.read()
+            raw = verdict.read(1_000_000)
         output = out_path.read_bytes().decode("utf-8", "replace")
         if timed_out:
             return SandboxRun("stopped", f"stopped: wall-clock time limit of {limits.timeout_s:g} s exceeded",
-                              output, timed_out=True, returncode=proc.returncode)
+                              output, timed_out=True, isolation=layers, returncode=proc.returncode)
         try:
             data = json.loads(raw) if raw else None
-        except json.JSONDecodeError:
+        except (ValueError, RecursionError):
             data = None
-        if data is None:
+        if not isinstance(data, dict) or not isinstance(data.get("status"), str):
             message, cpu_timeout = _stopped_by(proc.returncode, limits)
-            last = err_path.read_bytes().decode("utf-8", "replace").strip().splitlines()[-1:]
+            last = err_path.read_bytes()[-4000:].decode("utf-8", "replace").strip().splitlines()[-1:]
             if last and proc.returncode > 0:
                 message += f" ({last[0][:300]})"
-            return SandboxRun("stopped", message, output, timed_out=cpu_timeout, returncode=proc.returncode)
-        return SandboxRun(
-            data["status"], data.get("message"), output,
-            goal_reached=bool(data.get("goal_reached", False)), unreached=list(data.get("unreached", [])),
-            goal_details=list(data.get("goal_details", [])), isolation=data.get("isolation", {}),
-            returncode=proc.returncode,
-        )
+            return SandboxRun("stopped", message, output, timed_out=cpu_timeout, isolation=layers,
+                              returncode=proc.returncode)
+        status = data["status"] if data["status"] in ("ok", "syntax_error", "blocked", "runtime_error") else "stopped"
+        message = data.get("message")
+        inner = data.get("isolation")
+        if isinstance(inner, dict):
+            layers.update({k: v for k, v in inner.items() if k not in layers})
+        return SandboxRun(status, str(message)[:2000] if message is not None else None, output,
+                          isolation=layers, returncode=proc.returncode)
     finally:
         shutil.rmtree(root, ignore_errors=True)
 
