@@ -7,6 +7,34 @@ import tempfile
 from pathlib import Path
 
 
+#: Pseudo file systems no output may go to (``--out /proc/...`` would only ever fail, half-way through a run).
+_PSEUDO_FS = ("/proc", "/sys", "/dev")
+
+
+def check_output_dir(path: Path | str, option: str = "--out") -> Path:
+    """Refuse an output directory that cannot be written, before any work starts.
+
+    The directory need not exist yet: its nearest existing ancestor must be a writable directory.
+    """
+    from .model import ProbeplanError
+
+    path = Path(path)
+    absolute = Path(os.path.abspath(path))
+    for pseudo in _PSEUDO_FS:
+        if absolute == Path(pseudo) or Path(pseudo) in absolute.parents:
+            raise ProbeplanError(f"{option} {path}: {pseudo} is not a place for output files")
+    if absolute.exists() and not absolute.is_dir():
+        raise ProbeplanError(f"{option} {path}: exists and is not a directory")
+    ancestor = absolute
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise ProbeplanError(f"{option} {path}: {ancestor} is not a directory")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise ProbeplanError(f"{option} {path}: {ancestor} is not writable")
+    return path
+
+
 def write_atomically(path: Path | str, text: str) -> None:
     """Replace ``path`` with ``text`` in one step.
 

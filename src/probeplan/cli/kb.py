@@ -154,6 +154,8 @@ def _parse_evidence(text: str | None) -> dict:
         value = json.loads(text)
     except json.JSONDecodeError as e:
         raise ProbeplanError(f"--evidence is not valid JSON: {e.msg} at column {e.colno}") from None
+    except RecursionError:
+        raise ProbeplanError("--evidence is nested too deeply") from None
     if not isinstance(value, dict):
         raise ProbeplanError(f"--evidence must be a JSON object, not {type(value).__name__}")
     return value
@@ -171,6 +173,8 @@ def _read_json(file: Path) -> Any:
     except json.JSONDecodeError as e:
         raise ProbeplanError(f"import file {file} is not valid JSON: {e.msg} (line {e.lineno}, column {e.colno})") \
             from None
+    except RecursionError:
+        raise ProbeplanError(f"import file {file} is nested too deeply") from None
 
 
 def _write_export(file: Path, text: str) -> None:

@@ -81,8 +81,15 @@ def plan_cmd(
     as_json: JsonOption = False,
 ) -> None:
     """Plan a paper instance or a scene, and validate the plan (PDDL and script; with a model, replanning)."""
+    from ..fileio import check_output_dir
     from ..planning import DEFAULT_PLANNER, PlanningConfig, solve
+    from ..validation import check_timeout
 
+    check_timeout(timeout)           # options first: nothing is planned with a bad one
+    if max_replans < 0:
+        raise ProbeplanError(f"--max-replans {max_replans}: must be 0 or more")
+    if out is not None:
+        check_output_dir(out)
     task = _task(instance, scene)
     if domain not in ("offline", "llm"):
         raise ProbeplanError(f"unknown --domain {domain!r} (offline or llm)")
@@ -164,8 +171,10 @@ def export_pddl_cmd(
 ) -> None:
     """Write the domain and the problem of a paper instance or a scene as PDDL."""
     from ..domain import build_problem, compile_domain, write_pddl
+    from ..fileio import check_output_dir
     from ..instance import describe_instance
 
+    check_output_dir(out)
     task = _task(instance, scene)
     domain = compile_domain(task)
     d, p = write_pddl(build_problem(domain, describe_instance(task, domain)), out)

@@ -70,10 +70,16 @@ def load_scene(path: Path) -> Task:
     """Read a scene file (``.json`` as JSON, anything else as YAML, which also reads JSON)."""
     try:
         text = Path(path).read_text()
-    except (OSError, UnicodeDecodeError) as e:
-        raise ProbeplanError(f"cannot read scene file {path}: {getattr(e, 'strerror', None) or e}") from None
+    except UnicodeDecodeError:
+        raise ProbeplanError(f"cannot read scene file {path}: not UTF-8 text") from None
+    except OSError as e:
+        raise ProbeplanError(f"cannot read scene file {path}: {e.strerror or e}") from None
+    if "\x00" in text:
+        raise ProbeplanError(f"cannot read scene file {path}: it is a binary file, not YAML or JSON text")
     try:
         data = json.loads(text) if str(path).endswith(".json") else yaml.safe_load(text)
+    except RecursionError:
+        raise ProbeplanError(f"scene file {path} is nested too deeply") from None
     except (json.JSONDecodeError, yaml.YAMLError) as e:
         first = " ".join(str(e).split()) or type(e).__name__
         raise ProbeplanError(f"scene file {path} is not valid {'JSON' if str(path).endswith('.json') else 'YAML'}: "

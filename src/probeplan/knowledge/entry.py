@@ -67,6 +67,8 @@ def normalise_evidence(evidence: Any) -> dict:
         text = json.dumps(dict(evidence), default=_jsonable, allow_nan=False, sort_keys=True)
     except (TypeError, ValueError) as e:
         raise ProbeplanError(f"evidence is not JSON data: {e}") from None
+    except RecursionError:
+        raise ProbeplanError("evidence is nested too deeply") from None
     return json.loads(text)
 
 

@@ -38,6 +38,8 @@ def load_cassette(path: Path) -> dict:
         raise ProbeplanError(f"cannot read cassette {path}: {e}") from None
     except json.JSONDecodeError as e:
         raise ProbeplanError(f"cassette {path} is not JSON (line {e.lineno}: {e.msg})") from None
+    except RecursionError:
+        raise ProbeplanError(f"cassette {path} is nested too deeply to be a cassette") from None
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         found = data.get("format") if isinstance(data, dict) else type(data).__name__
         raise ProbeplanError(f"cassette {path}: format is {found!r}, expected {FORMAT!r}")

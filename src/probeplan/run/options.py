@@ -72,11 +72,14 @@ class RunOptions:
                                  f"(registered planners: {', '.join(p for p in planners.names())})")
         if self.max_replans < 0:
             raise ProbeplanError(f"--max-replans {self.max_replans}: must be 0 or more")
-        if self.timeout <= 0:
-            raise ProbeplanError(f"--timeout {self.timeout}: must be more than 0 seconds")
-        out = Path(self.out)
-        if out.exists() and not out.is_dir():
-            raise ProbeplanError(f"--out {out}: exists and is not a directory")
+        from ..fileio import check_output_dir
+        from ..validation import check_timeout
+
+        try:
+            check_timeout(self.timeout)
+        except ProbeplanError as e:
+            raise ProbeplanError(f"--timeout {self.timeout}: {e}") from None
+        check_output_dir(self.out)
         spec = parse_llm_spec(self.llm)
         needs = self.model_stages()
         if needs and spec.is_offline:
