@@ -169,6 +169,11 @@ def check_stage(stage: str) -> None:
         raise ProbeplanError(f"unknown language-model stage {stage!r} (known: {', '.join(STAGES)})")
 
 
+#: The longest answer any backend may return (characters), unless its spec says otherwise
+#: (``openai:MODEL?max_answer=N``). A longer one fails its stage and is never re-sent.
+MAX_ANSWER_CHARS = 200_000
+
+
 class ChatModel(abc.ABC):
     """A language model that answers conversations; subclasses implement :meth:`_complete`.
 
@@ -187,6 +192,10 @@ class ChatModel(abc.ABC):
             images_present = has_images(messages)
         start = time.perf_counter()
         completion = self._complete(stage, list(messages), images_present=images_present)
+        cap = getattr(self, "max_answer_chars", MAX_ANSWER_CHARS)
+        if len(completion.text) > cap:
+            raise ProbeplanError(f"stage {stage}: the answer has {len(completion.text)} characters, more than the "
+                                 f"cap of {cap}; it was not used")
         if not completion.latency_s:
             completion = Completion(completion.text, completion.tokens_in, completion.tokens_out,
                                     completion.model, time.perf_counter() - start)

@@ -10,7 +10,9 @@
 
 Options of ``openai:`` come after ``?`` as ``key=value`` joined by ``&``:
 ``temperature``, ``top_p`` (both text and image), ``top_p_text``, ``top_p_images``,
-``max_tokens``, ``seed``, ``timeout`` (seconds), ``retries``, ``backoff`` (seconds).
+``max_tokens``, ``seed``, ``timeout`` (seconds per read, default 120), ``deadline`` (seconds per
+call over all its attempts, default 300), ``run_deadline`` (seconds for all calls of a run, default
+3600), ``max_answer`` (characters, default 200000), ``retries``, ``backoff`` (seconds).
 Model names may contain ``:`` (``openai:qwen2.5vl:7b``).
 """
 
@@ -88,8 +90,9 @@ def _split_record(rest: str) -> tuple[str, str]:
     return rest.strip(), ""
 
 
-_FLOAT_OPTIONS = ("temperature", "top_p", "top_p_text", "top_p_images", "timeout", "backoff")
-_INT_OPTIONS = ("max_tokens", "seed", "retries")
+_FLOAT_OPTIONS = ("temperature", "top_p", "top_p_text", "top_p_images", "timeout", "backoff", "deadline",
+                  "run_deadline")
+_INT_OPTIONS = ("max_tokens", "seed", "retries", "max_answer")
 
 
 def _parse_options(query: str, spec: str) -> dict[str, str]:
@@ -138,6 +141,11 @@ def _openai(spec: LLMSpec, **overrides) -> ChatModel:
         kwargs["retries"] = int(o["retries"])
     if "backoff" in o:
         kwargs["backoff_s"] = float(o["backoff"])
+    for key, arg in (("deadline", "deadline_s"), ("run_deadline", "run_deadline_s")):
+        if key in o:
+            kwargs[arg] = float(o[key])
+    if "max_answer" in o:
+        kwargs["max_answer_chars"] = int(o["max_answer"])
     kwargs.update(overrides)
     return OpenAIChat(spec.target, **kwargs)
 
