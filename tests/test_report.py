@@ -141,3 +141,50 @@ def test_an_unwritable_report_directory_is_a_clear_error(tmp_path):
     run = _run(tmp_path)
     with pytest.raises(ProbeplanError, match="cannot write the report"):
         write_reports(run, tmp_path / "no" / "such" / "dir")
+
+
+def test_only_the_runs_own_png_images_are_inlined(tmp_path, capsys):
+    run = _run(tmp_path)
+    outside = tmp_path.parent / f"{tmp_path.name}-outside.png"
+    _png(outside, 3)
+    fake = tmp_path / "views" / "fake.png"
+    fake.write_text("root:x:0:0:root:/root:/bin/bash\n")
+    link = tmp_path / "views" / "link.png"
+    link.symlink_to("/etc/passwd")
+    evidence = run["objects"][0]["evidence"]["images"]
+    evidence["before"]["side"] = "/etc/passwd"
+    evidence["before"]["top"] = str(outside)
+    evidence["after"]["side"] = str(fake)
+    evidence["after"]["top"] = str(link)
+    warnings: list[str] = []
+    write_reports(run, tmp_path, warnings)
+    html = (tmp_path / "report.html").read_text()
+    md = (tmp_path / "report.md").read_text()
+    assert base64.b64encode(b"root:x:0:0").decode()[:8] not in html and "cm9vdDp4" not in html
+    assert base64.b64encode(outside.read_bytes()).decode() not in html
+    assert "](/etc/passwd)" not in md and "fake.png)" not in md and "link.png)" not in md
+    assert any("/etc/passwd: outside" in w for w in warnings) and any("not a PNG" in w for w in warnings)
+    assert any(str(outside) in w for w in warnings) and "probeplan: warning: report" in capsys.readouterr().err
+    # the run's own images still are inlined
+    assert base64.b64encode(Path(evidence["during"]["side"]).read_bytes()).decode() in html
+
+
+def test_markdown_escapes_fences_names_and_html(tmp_path):
+    answer = "text\n````\n<script>alert(1)</script>\n```` and ````` more"
+    blocks = [Para("scene <b>bold</b> [x](javascript:alert(1)) & `keep <code>`"), Code(answer, "py<x>"),
+              Table(["<i>h</i>"], [["<img src=x onerror=alert(1)>"]])]
+    md = to_markdown(blocks, tmp_path)
+    assert "<b>" not in md and "&lt;b&gt;bold&lt;/b&gt;" in md and "\\[x\\]" in md and "&amp;" in md
+    assert "`keep <code>`" in md and "<img" not in md and "<i>" not in md
+    fence = "``````"          # longer than the five backticks inside
+    assert md.count(fence + "py") == 1 and f"\n{fence}" in md and "py<x>" not in md
+
+
+def test_a_symlink_in_place_of_the_report_is_replaced_not_written_through(tmp_path):
+    target = tmp_path.parent / f"{tmp_path.name}-victim.txt"
+    target.write_text("keep me")
+    (tmp_path / "report.html").symlink_to(target)
+    (tmp_path / "report.md").symlink_to(target)
+    write_reports(_run(tmp_path), tmp_path)
+    assert target.read_text() == "keep me"
+    assert not (tmp_path / "report.html").is_symlink() and "<!DOCTYPE html>" in (tmp_path / "report.html").read_text()

@@ -3,6 +3,14 @@
 The report's content is written once as a list of blocks; :func:`to_markdown`
 links images by relative path, :func:`to_html` inlines them as base64 so the
 page can be mailed or opened anywhere.
+
+Only real PNG files are linked or inlined, and with an :class:`ImagePolicy` that has
+``roots`` only those inside these folders (the run's and the knowledge base's): a
+path from a knowledge-base entry or a run JSON could otherwise name any local file.
+A refused image is shown as a note and listed in :attr:`ImagePolicy.refused`. Text is
+escaped in both renderings: HTML entities in the page, and in Markdown ``<``, ``>``,
+``&`` and brackets outside code spans, with code fences longer than any run of
+backticks inside them.
 """
 
 from __future__ import annotations
@@ -10,6 +18,7 @@ from __future__ import annotations
 import base64
 import html
 import os
+import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -81,30 +90,99 @@ class Columns:
 
 Block = Union[Heading, Para, Bullets, Nav, Table, Figures, Code, Details, Columns]
 
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@dataclass
+class ImagePolicy:
+    """Which image files a report may link or inline: PNGs, inside ``roots`` when roots are given."""
+
+    roots: tuple[Path, ...] | None = None
+    refused: list[str] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if self.roots is not None:
+            self.roots = tuple(Path(os.path.realpath(r)) for r in self.roots)
+
+    def check(self, path: str, base: Path | None = None) -> Path | None:
+        """The file to use for ``path``, or None (missing, or refused with a note in :attr:`refused`)."""
+        if not path:
+            return None
+        p = Path(path)
+        if not p.is_absolute() and base is not None and (base / p).exists():
+            p = base / p
+        if not p.is_file():
+            return None
+        real = Path(os.path.realpath(p))
+        if self.roots is not None and not any(real == r or r in real.parents for r in self.roots):
+            self._refuse(f"{path}: outside the run's and the knowledge base's folders")
+            return None
+        try:
+            with open(real, "rb") as f:
+                head = f.read(len(PNG_SIGNATURE))
+        except OSError as e:
+            self._refuse(f"{path}: cannot be read ({e.strerror or e})")
+            return None
+        if head != PNG_SIGNATURE:
+            self._refuse(f"{path}: not a PNG file")
+            return None
+        return real
+
+    def _refuse(self, why: str) -> None:
+        if why not in self.refused:
+            self.refused.append(why)
+
+
+_DEFAULT_POLICY = ImagePolicy()
+
 
 # ---------------------------------------------------------------------------------------------- Markdown
 
+def _md_text(text: str) -> str:
+    """Text for Markdown: no raw HTML and no links of its own; `code` spans are kept as they are."""
+    parts = str(text).split("`")
+    if len(parts) % 2 == 0:      # an unpaired backtick: treat it as text
+        parts = [str(text).replace("`", "\\`")]
+    out = []
+    for i, part in enumerate(parts):
+        if i % 2:
+            out.append(part)
+        else:
+            part = part.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+            out.append(part.replace("[", "\\[").replace("]", "\\]"))
+    return "`".join(out)
+
+
 def _md_cell(text: str) -> str:
-    return str(text).replace("|", "\\|").replace("\n", " ")
+    return _md_text(text).replace("|", "\\|").replace("\n", " ")
 
 
-def _md_blocks(blocks: Sequence[Block], base: Path) -> list[str]:
+def _fence(text: str) -> str:
+    """A backtick fence longer than any run of backticks in ``text``."""
+    longest = max((len(m) for m in re.findall(r"`+", text)), default=0)
+    return "`" * max(3, longest + 1)
+
+
+def _md_blocks(blocks: Sequence[Block], base: Path, policy: ImagePolicy = _DEFAULT_POLICY) -> list[str]:
     out: list[str] = []
     for b in blocks:
         if isinstance(b, Heading):
             # An explicit anchor, so the Markdown links of the Nav block work in any renderer that keeps HTML.
-            out.append((f'<a id="{b.anchor}"></a>\n\n' if b.anchor else "") + f"{'#' * b.level} {b.text}")
+            anchor = html.escape(b.anchor, quote=True)
+            out.append((f'<a id="{anchor}"></a>\n\n' if b.anchor else "") + f"{'#' * b.level} {_md_text(b.text)}")
         elif isinstance(b, Para):
             mark = {"ok": "✅ ", "bad": "❌ ", "note": ""}.get(b.tone)
-            out.append(b.text if mark is None else "\n".join(
-                "> " + (mark if i == 0 else "") + line for i, line in enumerate(b.text.split("\n"))))
+            text = _md_text(b.text)
+            out.append(text if mark is None else "\n".join(
+                "> " + (mark if i == 0 else "") + line for i, line in enumerate(text.split("\n"))))
         elif isinstance(b, Bullets):
-            out.append("\n".join(f"{f'{i}.' if b.ordered else '-'} {item}" for i, item in enumerate(b.items, 1)))
+            out.append("\n".join(f"{f'{i}.' if b.ordered else '-'} {_md_text(item)}"
+                                 for i, item in enumerate(b.items, 1)))
         elif isinstance(b, Nav):
-            out.append(" · ".join(f"[{text}](#{anchor})" for anchor, text in b.links))
+            out.append(" · ".join(f"[{_md_text(text)}](#{anchor})" for anchor, text in b.links))
         elif isinstance(b, Columns):
             for col in b.columns:
-                out.extend(_md_blocks(col, base))
+                out.extend(_md_blocks(col, base, policy))
         elif isinstance(b, Table):
             lines = ["| " + " | ".join(_md_cell(h) for h in b.headers) + " |",
                      "|" + "|".join("---" for _ in b.headers) + "|"]
@@ -113,24 +191,31 @@ def _md_blocks(blocks: Sequence[Block], base: Path) -> list[str]:
         elif isinstance(b, Figures):
             cells = []
             for f in b.items:
+                real = policy.check(f.path, base)
+                if real is None:
+                    cells.append(f"*({_md_text(f.caption)}: image not available)*")
+                    continue
                 rel = os.path.relpath(f.path, base) if Path(f.path).is_absolute() else f.path
-                cells.append(f"![{f.caption}]({Path(rel).as_posix()})" if Path(f.path).is_file()
-                             else f"*({f.caption}: image not available)*")
+                link = Path(rel).as_posix()
+                if re.search(r"[\s()<>\\]", link):
+                    link = "<" + link.replace("<", "%3C").replace(">", "%3E") + ">"
+                cells.append(f"![{_md_text(f.caption)}]({link})")
             out.append("| " + " | ".join(_md_cell(f.caption) for f in b.items) + " |\n"
                        + "|" + "|".join("---" for _ in b.items) + "|\n| " + " | ".join(cells) + " |")
         elif isinstance(b, Code):
-            fence = "````" if "```" in b.text else "```"
-            out.append(f"{fence}{b.lang}\n{b.text.rstrip()}\n{fence}")
+            fence = _fence(b.text)
+            lang = re.sub(r"[^A-Za-z0-9_+.-]", "", b.lang)
+            out.append(f"{fence}{lang}\n{b.text.rstrip()}\n{fence}")
         elif isinstance(b, Details):
             out.append(f"<details><summary>{html.escape(b.summary)}</summary>\n")
-            out.extend(_md_blocks(b.blocks, base))
+            out.extend(_md_blocks(b.blocks, base, policy))
             out.append("</details>")
     return out
 
 
-def to_markdown(blocks: Sequence[Block], base: Path) -> str:
+def to_markdown(blocks: Sequence[Block], base: Path, policy: ImagePolicy | None = None) -> str:
     """Markdown; image links are relative to ``base`` (the directory the file is written to)."""
-    return "\n\n".join(_md_blocks(blocks, base)) + "\n"
+    return "\n\n".join(_md_blocks(blocks, base, policy or ImagePolicy())) + "\n"
 
 
 # ---------------------------------------------------------------------------------------------- HTML
@@ -145,14 +230,14 @@ def _inline(text: str) -> str:
     return "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(parts)).replace("\n", "<br>")
 
 
-def _data_url(path: str) -> str | None:
-    p = Path(path)
-    if not p.is_file():
+def _data_url(path: str, policy: ImagePolicy) -> str | None:
+    real = policy.check(path)
+    if real is None:
         return None
-    return "data:image/png;base64," + base64.b64encode(p.read_bytes()).decode("ascii")
+    return "data:image/png;base64," + base64.b64encode(real.read_bytes()).decode("ascii")
 
 
-def _html_blocks(blocks: Sequence[Block]) -> list[str]:
+def _html_blocks(blocks: Sequence[Block], policy: ImagePolicy = _DEFAULT_POLICY) -> list[str]:
     out: list[str] = []
     for b in blocks:
         if isinstance(b, Heading):
@@ -168,7 +253,8 @@ def _html_blocks(blocks: Sequence[Block]) -> list[str]:
         elif isinstance(b, Nav):
             out.append('<nav>' + "".join(f'<a href="#{_esc(a)}">{_inline(t)}</a>' for a, t in b.links) + "</nav>")
         elif isinstance(b, Columns):
-            out.append('<div class="columns">' + "".join(f"<div>{''.join(_html_blocks(c))}</div>" for c in b.columns)
+            out.append('<div class="columns">' + "".join(f"<div>{''.join(_html_blocks(c, policy))}</div>"
+                                                         for c in b.columns)
                        + "</div>")
         elif isinstance(b, Table):
             head = "".join(f"<th>{_inline(h)}</th>" for h in b.headers)
@@ -182,7 +268,7 @@ def _html_blocks(blocks: Sequence[Block]) -> list[str]:
         elif isinstance(b, Figures):
             figs = []
             for f in b.items:
-                url = _data_url(f.path)
+                url = _data_url(f.path, policy)
                 body = (f'<img src="{url}" alt="{_esc(f.caption)}">' if url
                         else '<div class="missing">image not available</div>')
                 figs.append(f"<figure>{body}<figcaption>{_inline(f.caption)}</figcaption></figure>")
@@ -191,14 +277,15 @@ def _html_blocks(blocks: Sequence[Block]) -> list[str]:
             cls = ' class="wrap"' if b.wrap else ""
             out.append(f'<pre{cls}><code class="{_esc(b.lang)}">{_esc(b.text.rstrip())}</code></pre>')
         elif isinstance(b, Details):
-            out.append(f"<details><summary>{_inline(b.summary)}</summary>{''.join(_html_blocks(b.blocks))}</details>")
+            out.append(f"<details><summary>{_inline(b.summary)}</summary>{''.join(_html_blocks(b.blocks, policy))}"
+                       "</details>")
     return out
 
 
-def to_html(blocks: Sequence[Block], title: str) -> str:
-    """One HTML page with its style and every image inline."""
+def to_html(blocks: Sequence[Block], title: str, policy: ImagePolicy | None = None) -> str:
+    """One HTML page with its style and every image the policy allows inline."""
     style = resources.files("probeplan.report").joinpath("style.css").read_text()
-    body = "\n".join(_html_blocks(blocks))
+    body = "\n".join(_html_blocks(blocks, policy or ImagePolicy()))
     return (f'<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
             f'<meta name="viewport" content="width=device-width, initial-scale=1">\n<title>{_esc(title)}</title>\n'
             f"<style>\n{style}</style>\n</head>\n<body>\n<main>\n{body}\n</main>\n</body>\n</html>\n")
