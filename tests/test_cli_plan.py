@@ -91,8 +91,8 @@ def test_bench_planner(cli):
     (["validate", "/nonexistent/plan.py"], "cannot read script /nonexistent/plan.py: no such file"),
     (["validate", str(SCRIPTS / "paper_c1_instance15.py"), "--goal", "/nonexistent/goal.md"], "cannot read goal"),
     (["export-pddl", "--out", "/tmp/x"], "exactly one of"),
-    (["export-pddl", "--instance", "1", "--out", str(SCRIPTS / "paper_c1_instance15.py")], "cannot write PDDL"),
-    (["plan", "--instance", "1", "--out", str(SCRIPTS / "paper_c1_instance15.py")], "cannot write to"),
+    (["export-pddl", "--instance", "1", "--out", str(SCRIPTS / "paper_c1_instance15.py")], "exists and is not a directory"),
+    (["plan", "--instance", "1", "--out", str(SCRIPTS / "paper_c1_instance15.py")], "exists and is not a directory"),
     (["bench", "planner", "--sizes", "ten"], "--sizes must be comma-separated"),
 ])
 def test_bad_input_is_one_line_and_exit_2(cli, args, message):
