@@ -58,12 +58,17 @@ class ValidationSummary:
     blocked: str | None
     timed_out: bool
     output: list[str]
+    violations: list[str] = field(default_factory=list)     # printed steps the task's domain does not allow
+    judged_plan: list[str] = field(default_factory=list)    # the plan rebuilt from the printed trace
+    judged_against: str | None = None                       # "task" (or "script's initial state")
+    isolation: JSON = field(default_factory=dict)           # the sandbox layers that were active
 
     @classmethod
     def of(cls, final: Round) -> "ValidationSummary":
         v: ScriptVerdict = final.verdict
         return cls(v.success, final.case, v.goal_reached, list(v.semantic_errors), list(v.unreached), v.syntax_error,
-                   v.runtime_error, v.blocked, v.timed_out, list(v.output))
+                   v.runtime_error, v.blocked, v.timed_out, list(v.output), list(v.violations), list(v.plan),
+                   v.judged_against, dict(v.isolation))
 
     def to_dict(self) -> JSON:
         d = {f.name: getattr(self, f.name) for f in fields(self)}
@@ -75,7 +80,9 @@ class ValidationSummary:
         case = d.get("case")
         return cls(bool(d["success"]), None if case is None else Case(case), bool(d.get("goal_reached", False)),
                    list(d.get("semantic_errors", [])), list(d.get("unreached", [])), d.get("syntax_error"),
-                   d.get("runtime_error"), d.get("blocked"), bool(d.get("timed_out", False)), list(d.get("output", [])))
+                   d.get("runtime_error"), d.get("blocked"), bool(d.get("timed_out", False)), list(d.get("output", [])),
+                   list(d.get("violations", [])), list(d.get("judged_plan", [])), d.get("judged_against"),
+                   dict(d.get("isolation", {})))
 
 
 @dataclass

@@ -131,9 +131,17 @@ def _show_verdict(d: dict) -> None:
         print(f"semantic errors ({len(d['semantic_errors'])}):")
         for e in d["semantic_errors"]:
             print(f"  {e}")
+    if d.get("violations"):
+        print(f"steps the task's domain does not allow ({len(d['violations'])}):")
+        for v in d["violations"]:
+            print(f"  {v}")
     print(f"goal reached: {d['goal_reached']}")
     if d["unreached"]:
         print(f"unreached: {', '.join(d['unreached'])}")
+    iso = d.get("isolation") or {}
+    if iso:
+        print(f"judged against: {d.get('judged_against')}; sandbox: {iso.get('os_sandbox')}; "
+              f"seccomp: {iso.get('seccomp')}")
 
 
 @app.command("validate")

@@ -355,13 +355,15 @@ def _plan(run: RunResult) -> list[Block]:
 def _validation(run: RunResult) -> list[Block]:
     v = run.validation
     blocks: list[Block] = [Heading(2, "6. Validation", "validation"),
-                           Para("The script was executed in a sandbox: every action checks its preconditions and "
-                                "prints a `Cannot …` line when a rule is broken; at the end the state is compared with "
-                                "the goal table.")]
+                           Para("The script was executed in a sandbox, where every action checks its preconditions "
+                                "and prints a `Cannot …` line when a rule is broken. Outside the sandbox, the steps it "
+                                "printed were then replayed on the task's own domain from the true initial state, and "
+                                "the resulting state was compared with the goal.")]
     if v.success:
         blocks.append(Para("Valid: no rule was broken and the goal was reached.", "ok"))
     else:
-        problems = v.semantic_errors + [x for x in (v.syntax_error, v.runtime_error, v.blocked) if x]
+        problems = v.semantic_errors + [f"not allowed: {x}" for x in v.violations]
+        problems += [x for x in (v.syntax_error, v.runtime_error, v.blocked) if x]
         if not v.goal_reached:
             problems.append("goal not reached" + (f": {', '.join(v.unreached)}" if v.unreached else ""))
         blocks += [Para("Not valid.", "bad"), Bullets(problems or ["the script did not succeed"])]
