@@ -142,3 +142,37 @@ def test_pddl_plans_go_through_unified_plannings_validator():
     assert not validate_pddl_plan(problem, [Step.parse(s) for s in no_push]).valid
     with pytest.raises(ProbeplanError, match="no usable action 'fold'"):
         validate_pddl_plan(problem, [Step.parse("fold black_1D_line")])
+
+
+def test_the_trusted_judge_on_its_own():
+    from probeplan.validation import TrustedWorld, judge_trace
+
+    world = TrustedWorld.from_task(dataset.instance_task(15))
+    # a foldable-free task: fold is never possible; an unknown name and a repeated pick are violations
+    j = judge_trace(["fold blue_2D_rectangle", "pick green_3D_cube", "pick white_3D_cuboid", "pick white_3D_cuboid",
+                     "Cannot push x", "  place white_3D_cuboid  ", "some chatter", "pick up the ball"], world)
+    assert j.violations == ["step 1 fold blue_2D_rectangle: no object of this task can be folded",
+                            "step 2 'pick green_3D_cube': no such object in the task",
+                            "step 4 pick white_3D_cuboid: precondition 'handempty' does not hold"]
+    assert j.plan == ["fold blue_2D_rectangle", "pick green_3D_cube", "pick white_3D_cuboid", "pick white_3D_cuboid",
+                      "place white_3D_cuboid"]
+    assert j.semantic_errors == ["Cannot push x"] and not j.plan_valid
+    many = judge_trace(["push white_3D_cuboid"] * 500, world)
+    assert len(many.violations) == 101 and many.violations[-1] == "… and 400 more steps the domain does not allow"
+
+
+def test_a_world_from_the_scripts_literals_uses_defaults_and_positional_fields():
+    import ast as _ast
+
+    from probeplan.validation import world_from_script
+
+    world = world_from_script(_ast.parse(A8.read_text()))
+    assert world.properties["white_3D_cuboid"] == {"is_rigid"} and world.lower_bound == 16
+    assert world.properties["black_1D_line"] == {"is_bendable"} and world.domain.constraints == (1, 2, 3, 5)
+    with pytest.raises(ProbeplanError, match="declares no objects"):
+        world_from_script(_ast.parse("x = 1\n"))
+    with pytest.raises(ProbeplanError, match="twice"):
+        world_from_script(_ast.parse(SMALL + 'c = Object(2, "red_3D_cuboid", False)\n'))
+    v = validate_script("print('pick a')\n")
+    assert not v.success and v.goal_details == ["the script declares no objects (literal Object(...) calls) "
+                                                "to judge its plan against"]

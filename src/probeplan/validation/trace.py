@@ -32,6 +32,9 @@ from ..model import Primitive, ProbeplanError, Property, SceneObject, Step, Task
 ERROR_TAG = "Cannot"
 VERBS = frozenset(p.value for p in Primitive)
 _STATES = ("in_bin", "is_bent", "is_folded", "is_pushed", "holding")
+_PARTICIPLE = {"pick": "picked", "place": "placed", "bend": "bent", "fold": "folded", "push": "pushed"}
+#: Violations listed one by one; beyond this many only their number is given.
+MAX_VIOLATIONS = 100
 
 
 @dataclass(frozen=True)
@@ -119,7 +122,7 @@ def _apply(step: Step, state: _State, world: TrustedWorld) -> str | None:
     """Apply ``step`` if the domain allows it; else leave the state alone and say why not."""
     schema = world.domain.action(step.action)
     if not schema.enabled:
-        return f"{step}: no object of this task can be {step.action.value}ed"
+        return f"{step}: no object of this task can be {_PARTICIPLE[step.action.value]}"
     for pre in schema.preconditions:
         if not _holds(pre.condition, step.obj, state, world):
             rule = f" (rule {pre.rule})" if pre.rule else ""
@@ -159,14 +162,17 @@ def judge_trace(lines: list[str], world: TrustedWorld, goal: GoalTable | None = 
     state = _State(objects={n: {s: False for s in _STATES} for n in world.properties})
     plan: list[str] = []
     violations: list[str] = []
+    more = 0
     for number, step in enumerate(steps, 1):
         plan.append(str(step))
-        if isinstance(step, str):
-            violations.append(f"step {number} '{step}': no such object in the task")
-            continue
-        why = _apply(step, state, world)
+        why = f"'{step}': no such object in the task" if isinstance(step, str) else _apply(step, state, world)
         if why:
-            violations.append(f"step {number} {why}")
+            if len(violations) < MAX_VIOLATIONS:
+                violations.append(f"step {number} {why}")
+            else:
+                more += 1
+    if more:
+        violations.append(f"… and {more} more steps the domain does not allow")
     unreached, details = [], []
     for row in goal.rows:
         if row.name not in state.objects:
