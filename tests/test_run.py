@@ -66,6 +66,9 @@ def test_offline_run_probes_every_unseen_object_and_validates(offline, work):
         assert Property(o["properties"][0]) in _allowed(o["name"])
         assert o["evidence"]["method"] == "measured"
         assert Path(o["evidence"]["images"]["during"]["side"]).is_file()
+        media = o["evidence"]["media"]
+        assert Path(media["animation_side"]).is_file() and Path(media["sensing_plot"]).is_file()
+        assert ("difference" in media) == (o["evidence"]["action"] == "push")
     assert offline["plan"] and offline["plan_length"] == len(offline["plan"])
     assert offline["llm_calls"] == 0 and offline["llm"]["calls"] == 0
     for stage in ("setup", "capture", "detect", "name", "probe", "decide", "domain", "instance", "plan", "validate",
@@ -137,7 +140,10 @@ def test_hybrids(replayed, work, cli, stages, planner, calls):
 def test_the_html_report_is_self_contained_and_shows_every_stage(offline, work):
     html = (work / "offline" / "report.html").read_text()
     sources = re.findall(r'src="([^"]*)"', html)
-    assert sources and all(s.startswith("data:image/png;base64,") for s in sources)
+    assert sources and all(s.startswith(("data:image/png;base64,", "data:image/webp;base64,")) for s in sources)
+    # every probe's recording (side, and top for a bend or fold), its plot, and a push's difference view
+    assert sum(s.startswith("data:image/webp;base64,") for s in sources) >= 6
+    assert html.count("force and travel of the acting end effector") == 6
     assert "http://" not in html and "https://" not in html and "<link" not in html
     # two annotated views and, per probed object, its three side images
     assert len(sources) >= 2 + 3 * 6

@@ -5,11 +5,17 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Any, Callable
+from typing import Annotated, Any, Callable
 
+import typer
 from rich.console import Console
 
 console = Console(stderr=True)
+
+#: ``--force``, for every command that writes a folder of results (see :mod:`probeplan.outputs`).
+ForceOption = Annotated[bool, typer.Option(
+    "--force", help="Write into an --out folder that holds files probeplan did not write (they are left as they "
+                    "are); an earlier run's files are replaced either way.")]
 
 
 def _default(o: Any) -> Any:

@@ -8,11 +8,12 @@ from typing import Optional
 
 import typer
 
+from ..fileio import write_atomically
 from ..images import save_png
-from ..model import ProbeplanError
+from ..model import ProbeAction, ProbeplanError
 from . import app
 from .bench import bench_app
-from .common import console, emit
+from .common import ForceOption, console, emit
 
 
 def camera_dict(cam) -> dict:
@@ -35,14 +36,16 @@ def scene_cmd(
     out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Directory for top.png, side.png, the empty-table images and scene.json."),
     seed: int = typer.Option(0, "--seed", metavar="S", help="Seed of layout, lighting and camera jitter."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    force: ForceOption = False,
 ) -> None:
     """Lay a scene out on the table and capture it from the top and side cameras."""
     from ..lab import labs
+    from ..outputs import OutputFolder
     from .common import dumps
 
     lab_scene = _scene_arg(instance, scene)
     t0 = time.perf_counter()
-    with labs.create("mujoco") as lab:
+    with OutputFolder(out, command="scene", force=force), labs.create("mujoco") as lab:
         lab.setup(lab_scene, seed=seed)
         views = lab.capture()
         background = lab.capture_background()
@@ -63,7 +66,7 @@ def scene_cmd(
             "layout": [o.to_dict() for o in lab.layout()],
             "wall_time_s": round(wall, 3),
         }
-    (out / "scene.json").write_text(dumps(result) + "\n")
+        write_atomically(out / "scene.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
         console.print(f"scene {r['scene']} (seed {r['seed']}): {len(r['objects'])} objects -> {out}/top.png, "
@@ -73,14 +76,16 @@ def scene_cmd(
 
 
 def save_probe(record, out: Path, name: str, spec_name: str) -> dict:
-    """Write a probe's images, background and sensing series under ``out``; return the JSON result."""
+    """Write a probe's images, background, sensing series and media under ``out``; return the JSON result."""
     from ..lab.probing import summarize
+    from ..media import save_probe_media
 
     out.mkdir(parents=True, exist_ok=True)
     images = {ph: {v: str(save_png(out / f"{ph}_{v}.png", img)) for v, img in views.items()}
               for ph, views in record.images.items()}
     background = {v: str(save_png(out / f"background_{v}.png", img)) for v, img in record.background.items()}
     series = record.sensing.save(out / "sensing.csv")
+    media = save_probe_media(record, out, name)
     return {
         "object": name,
         "spec": spec_name,
@@ -90,6 +95,8 @@ def save_probe(record, out: Path, name: str, spec_name: str) -> dict:
         "cameras": {v: camera_dict(c) for v, c in record.cameras.items()},
         "table_height": record.table_height,
         "sensing": {**summarize(record), "series": str(series)},
+        "media": {k: str(p) for k, p in media.items()},
+        "frames": len(record.frames),
         "sim_time_s": round(record.sim_time_s, 3),
         "wall_time_s": round(record.wall_time_s, 3),
         "real_time_factor": round(record.sim_time_s / record.wall_time_s, 3) if record.wall_time_s > 0 else None,
@@ -97,8 +104,6 @@ def save_probe(record, out: Path, name: str, spec_name: str) -> dict:
 
 
 def _probe_action(action: str, spec):
-    from ..model import ProbeAction
-
     if action == "auto":
         return ProbeAction.for_dimension(spec.dimension)
     try:
@@ -107,17 +112,41 @@ def _probe_action(action: str, spec):
         raise ProbeplanError(f"unknown action {action!r} (expected auto, bend, fold or push)") from None
 
 
+#: Frames the ``probe`` command records by default (the run records as many).
+PROBE_FRAMES = 30
+
+
+def decide_probe(record, dimension) -> dict:
+    """What the offline decision tree decides from ``record`` for an object of ``dimension``, with the one-line
+    summary of its path (the evidence line) and the full evidence."""
+    from ..model import SHAPES
+    from ..reasoner.probing import probers
+
+    # The tree takes the dimension from the object's name, as perception would have given it.
+    decision = probers.create("measured").decide(record, f"probed_{dimension.value}_{SHAPES[dimension][0]}")
+    return {"property": decision.property.value, "word": decision.property.word, "method": decision.method,
+            "evidence_line": decision.evidence.get("summary", ""), "evidence": decision.evidence}
+
+
 @app.command("probe")
 def probe_cmd(
     obj: Optional[str] = typer.Option(None, "--object", metavar="NAME", help="Spec name (paper_05, lookalike_A) or an unambiguous paper object name."),
     spec_file: Optional[Path] = typer.Option(None, "--spec", metavar="FILE", help="Object spec YAML file."),
     action: str = typer.Option("auto", "--action", metavar="auto|bend|fold|push", help="auto (by the object's dimension), bend, fold or push."),
     seed: int = typer.Option(0, "--seed", metavar="S", help="Seed of placement, lighting and camera jitter at the station."),
-    out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Directory for the images, sensing.csv and probe.json."),
+    out: Path = typer.Option(..., "--out", "-o", metavar="DIR",
+                             help="Directory for the images, animations, sensing.csv, sensing.png and probe.json."),
+    decide: bool = typer.Option(False, "--decide",
+                                help="Also decide the property from the probe (the offline decision tree) and print "
+                                     "it with its evidence."),
+    frames: int = typer.Option(PROBE_FRAMES, "--frames", metavar="N", min=0,
+                               help="Frames recorded for the animations (0: no animation)."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    force: ForceOption = False,
 ) -> None:
     """Probe one object at the probing station: deform, recover, and capture before / during / after."""
     from ..lab.simulator import probe_spec
+    from ..outputs import OutputFolder
     from ..lab.spec import load_spec_file, resolve_spec
     from .common import dumps
 
@@ -125,15 +154,25 @@ def probe_cmd(
         raise ProbeplanError("give exactly one of --object NAME or --spec FILE")
     spec = resolve_spec(obj) if obj is not None else load_spec_file(spec_file)
     act = _probe_action(action, spec)
-    record = probe_spec(spec, act, seed=seed, label=obj or spec.name)
-    result = save_probe(record, out, obj or spec.name, spec.name)
-    (out / "probe.json").write_text(dumps(result) + "\n")
+    if decide and act is not ProbeAction.for_dimension(spec.dimension):
+        raise ProbeplanError(f"--decide: the decision tree decides from the action of the object's dimension "
+                             f"({ProbeAction.for_dimension(spec.dimension).value} for a {spec.dimension.value} "
+                             f"object), not from {act.value}")
+    with OutputFolder(out, command="probe", force=force):
+        record = probe_spec(spec, act, seed=seed, label=obj or spec.name, frames=frames)
+        result = save_probe(record, out, obj or spec.name, spec.name)
+        if decide:
+            result["decision"] = decide_probe(record, spec.dimension)
+        write_atomically(out / "probe.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
         s = r["sensing"]
         console.print(f"{r['object']}: {r['action']} + recover, peak force {s['peak_force_n']:.1f} N, travel "
                       f"{s['achieved_travel_m'] * 1000:.0f}/{s['commanded_travel_m'] * 1000:.0f} mm, "
                       f"{r['sim_time_s']:.2f} s simulated in {r['wall_time_s']:.2f} s -> {out}", soft_wrap=True)
+        if "decision" in r:
+            d = r["decision"]
+            print(f"decision: {d['property']} ({d['word']}), by {d['method']}: {d['evidence_line']}")
 
     emit(result, as_json, human)
 

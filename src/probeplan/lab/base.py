@@ -140,8 +140,24 @@ class SensingSeries:
 
 
 @dataclass
+class ProbeFrame:
+    """One frame of a probe's recording: when it was taken, in which phase, and what each camera saw.
+
+    Frames are kept at a reduced size (they are for watching the probe, not for deciding from it).
+    """
+
+    time: float                              # seconds since the probe started
+    phase: str                               # the motion phase, as in :class:`SensingSeries`
+    images: dict[str, np.ndarray]            # view → H × W × 3 uint8
+
+
+@dataclass
 class ProbeRecord:
-    """What one probe produced: the three captures per view and the robot's sensing."""
+    """What one probe produced: the three captures per view and the robot's sensing.
+
+    ``frames`` is the probe's recording, evenly spaced over the probe, when the lab was asked for one
+    (:attr:`Lab.frames_per_probe`); empty otherwise.
+    """
 
     action: ProbeAction
     target: ProbeTarget
@@ -152,6 +168,7 @@ class ProbeRecord:
     sim_time_s: float
     wall_time_s: float
     table_height: float
+    frames: list[ProbeFrame] = field(default_factory=list)
 
 
 @dataclass
@@ -167,6 +184,9 @@ class Lab(abc.ABC):
     """A robot with a top and a side camera over a table, able to probe objects."""
 
     name: str = "lab"
+    #: How many frames of each probe to record into :attr:`ProbeRecord.frames` (0: none). A lab that cannot
+    #: record leaves the list empty; recording costs time, so only what shows a probe to a person asks for it.
+    frames_per_probe: int = 0
 
     @abc.abstractmethod
     def setup(self, scene: LabScene, seed: int = 0) -> None:

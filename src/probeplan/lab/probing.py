@@ -30,7 +30,7 @@ from typing import Callable
 import numpy as np
 
 from ..model import ProbeAction
-from .base import PHASES, ProbeFailed, ProbeRecord, ProbeTarget, SensingSeries
+from .base import PHASES, ProbeFailed, ProbeFrame, ProbeRecord, ProbeTarget, SensingSeries
 from .flex import FlexModel, flex_model, grasp_region
 from .geometry import ObjectModel, deformable_model
 from .mjcf import EE_JOINTS, GROUP_OBJECT, GROUP_ROBOT, station_xml
@@ -38,6 +38,11 @@ from .spec import ObjectSpec
 from .world import camera_poses, light_poses, rng_for
 
 EES = ("ee_a", "ee_b")
+#: The size of a recorded frame relative to a capture (half the width and height: cheap to render and store).
+FRAME_SCALE = 0.5
+#: The views a recording keeps, by action: the side view shows every motion; from the top a bend sweeps and a
+#: fold flips the sheet, while a push is seen only as the pad's shadow, so it is not recorded from there.
+FRAME_VIEWS = {ProbeAction.BEND: ("side", "top"), ProbeAction.FOLD: ("side", "top"), ProbeAction.PUSH: ("side",)}
 
 
 @dataclass
@@ -80,13 +85,15 @@ class Plan:
 class Station:
     """One probe: the compiled station model, its data, and the motion plan being played."""
 
-    def __init__(self, spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str):
+    def __init__(self, spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str,
+                 frames: int = 0):
         import mujoco
 
         from .render import ModelRenderer
         from .simulator import compile_model
 
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
+        self.frames = max(0, int(frames))        # frames to record over the probe (0: none)
         self._stopped: Pose | None = None       # where a force-limited motion stopped, once it has
         sim = cfg["simulation"]
         # The material model decides how the object is simulated; everything after this runs the same for both.
@@ -398,6 +405,10 @@ class Station:
         t, step = 0.0, 0
         self._command(plan.segments[0].poses(0.0))
         segments = list(plan.segments)
+        # A recording takes a frame at evenly spaced times over the whole probe, the last at its end.
+        frames: list[ProbeFrame] = []
+        frame_dt = sum(sg.duration for sg in segments) / self.frames if self.frames else math.inf
+        next_frame = 0.0
         while segments:
             seg = segments.pop(0)
             if seg.on_start:
@@ -416,6 +427,10 @@ class Station:
                     self._stopped = Pose(p.pos.copy(), p.yaw, p.pitch)
                 if step % 10 == 0:
                     self._check(t)
+                if t >= next_frame - 1e-9 and len(frames) < self.frames:
+                    frames.append(ProbeFrame(t, seg.phase, {v: self.renderer.render(d, v, scale=FRAME_SCALE)
+                                                            for v in FRAME_VIEWS[self.action] if v in self.cameras}))
+                    next_frame += frame_dt
                 if step % every == 0:
                     a = self._act[plan.acting]
                     times.append(t)
@@ -446,14 +461,16 @@ class Station:
         sensing.extra["commanded_travel"] = np.full(len(times), plan.deform_travel)
         record = ProbeRecord(self.action, self.target, {ph: images[ph] for ph in PHASES}, background,
                              dict(self.cameras), sensing, sim_time_s=t, wall_time_s=time.perf_counter() - wall0,
-                             table_height=self.table_h)
+                             table_height=self.table_h, frames=frames)
         self.renderer.close()
         return record
 
 
-def run_probe(spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str) -> ProbeRecord:
+def run_probe(spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str,
+              frames: int = 0) -> ProbeRecord:
+    """Probe ``spec`` at the station; ``frames`` > 0 also records that many frames of the probe."""
     t0 = time.perf_counter()
-    station = Station(spec, target, action, cfg, seed, label)
+    station = Station(spec, target, action, cfg, seed, label, frames=frames)
     record = station.run()
     record.wall_time_s = time.perf_counter() - t0
     return record

@@ -42,7 +42,9 @@ class ModelRenderer:
         self._cam = mujoco.MjvCamera()
         self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
 
-    def render(self, data: mujoco.MjData, camera: str, hidden_groups: tuple[int, ...] = ()) -> np.ndarray:
+    def render(self, data: mujoco.MjData, camera: str, hidden_groups: tuple[int, ...] = (),
+               scale: float = 1.0) -> np.ndarray:
+        """The camera's image; ``scale`` < 1 renders a smaller one (e.g. 0.5: half the width and height)."""
         _gl(self.width, self.height)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._ctx)
         opt = mujoco.MjvOption()
@@ -55,9 +57,12 @@ class ModelRenderer:
         opt.flags[mujoco.mjtVisFlag.mjVIS_FLEXEDGE] = 0
         self._cam.fixedcamid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
         mujoco.mjv_updateScene(self.model, data, opt, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
-        mujoco.mjr_render(self._rect, self._scene, self._ctx)
-        img = np.empty((self.height, self.width, 3), np.uint8)
-        mujoco.mjr_readPixels(img, None, self._rect, self._ctx)
+        rect = self._rect
+        if scale != 1.0:
+            rect = mujoco.MjrRect(0, 0, max(1, int(self.width * scale)), max(1, int(self.height * scale)))
+        mujoco.mjr_render(rect, self._scene, self._ctx)
+        img = np.empty((rect.height, rect.width, 3), np.uint8)
+        mujoco.mjr_readPixels(img, None, rect, self._ctx)
         return np.ascontiguousarray(img[::-1])
 
     def close(self) -> None:

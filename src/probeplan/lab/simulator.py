@@ -58,8 +58,9 @@ class MujocoLab(Lab):
 
     name = "mujoco"
 
-    def __init__(self, world: dict | None = None) -> None:
+    def __init__(self, world: dict | None = None, frames_per_probe: int = 0) -> None:
         self.cfg = world if world is not None else world_config()
+        self.frames_per_probe = int(frames_per_probe)
         self.seed = 0
         self.scene: LabScene | None = None
         self.specs: list[ObjectSpec] = []
@@ -138,7 +139,8 @@ class MujocoLab(Lab):
         index = self.object_at(target.position)
         self._probes += 1
         return run_probe(self.specs[index], target, ProbeAction(action), self.cfg,
-                         seed=self.seed * 1000 + self._probes, label=target.label or self.specs[index].name)
+                         seed=self.seed * 1000 + self._probes, label=target.label or self.specs[index].name,
+                         frames=self.frames_per_probe)
 
     def close(self) -> None:
         if self._renderer is not None:
@@ -146,14 +148,16 @@ class MujocoLab(Lab):
         self._model = self._data = self._renderer = None
 
 
-def probe_spec(spec: ObjectSpec, action: ProbeAction, seed: int = 0, world: dict | None = None, label: str = "") -> ProbeRecord:
-    """Probe one object on its own at the station, with a target measured from its spec (the ``probe`` command)."""
+def probe_spec(spec: ObjectSpec, action: ProbeAction, seed: int = 0, world: dict | None = None, label: str = "",
+               frames: int = 0) -> ProbeRecord:
+    """Probe one object on its own at the station, with a target measured from its spec (the ``probe`` command);
+    ``frames`` > 0 records that many frames of the probe."""
     from .probing import run_probe
 
     ex, ey, ez = spec.geometry.extents()
     target = ProbeTarget((0.0, 0.0), (ex, ey), ez, spec.dimension, label or spec.name)
     return run_probe(spec, target, ProbeAction(action), world if world is not None else world_config(),
-                     seed=seed, label=label or spec.name)
+                     seed=seed, label=label or spec.name, frames=frames)
 
 
 def scene_from_file(path: Path | str) -> LabScene:

@@ -58,11 +58,13 @@ class ProbeFiles:
     sensing_summary: dict
     sim_time_s: float
     wall_time_s: float
+    media: dict[str, Path] = field(default_factory=dict)   # animations, sensing plot, push difference view
 
     def to_dict(self) -> dict:
         return {"action": self.action.value,
                 "images": {ph: {v: str(p) for v, p in views.items()} for ph, views in self.images.items()},
                 "sensing": str(self.sensing), "sensing_summary": self.sensing_summary,
+                "media": {k: str(p) for k, p in self.media.items()},
                 "sim_time_s": round(self.sim_time_s, 3), "wall_time_s": round(self.wall_time_s, 3)}
 
 
@@ -106,16 +108,20 @@ class Reasoning:
         return Task([o.scene_object() for o in self.objects], instruction)
 
 
-def save_probe(record: ProbeRecord, directory: Path) -> ProbeFiles:
-    """The probe's images as ``<phase>_<view>.png`` and its sensing series as ``sensing.csv`` in ``directory``."""
+def save_probe(record: ProbeRecord, directory: Path, title: str = "") -> ProbeFiles:
+    """The probe's images as ``<phase>_<view>.png``, its sensing series as ``sensing.csv`` and its media
+    (:func:`probeplan.media.save_probe_media`: animations, sensing plot, push difference view) in ``directory``."""
     from ..lab.probing import summarize
+    from ..media import save_probe_media
 
     directory = directory.resolve()
     directory.mkdir(parents=True, exist_ok=True)
     images = {ph: {v: save_png(directory / f"{ph}_{v}.png", img) for v, img in record.images[ph].items()}
               for ph in PHASES if ph in record.images}
     sensing = record.sensing.save(directory / "sensing.csv")
-    return ProbeFiles(record.action, images, sensing, summarize(record), record.sim_time_s, record.wall_time_s)
+    media = save_probe_media(record, directory, title or directory.name)
+    return ProbeFiles(record.action, images, sensing, summarize(record), record.sim_time_s, record.wall_time_s,
+                      media)
 
 
 class PropertyReasoner:
@@ -215,7 +221,7 @@ class PropertyReasoner:
             evidence["failed_attempts"] = failed
         if files is not None:
             evidence.update(images=files.to_dict()["images"], sensing=str(files.sensing),
-                            sensing_summary=files.sensing_summary)
+                            sensing_summary=files.sensing_summary, media=files.to_dict()["media"])
 
         t = time.perf_counter()
         stored = self.kb.put(Entry(obj.name, {decision.property}, Provenance.PROBED, evidence))

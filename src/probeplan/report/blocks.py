@@ -4,7 +4,7 @@ The report's content is written once as a list of blocks; :func:`to_markdown`
 links images by relative path, :func:`to_html` inlines them as base64 so the
 page can be mailed or opened anywhere.
 
-Only real PNG files are linked or inlined, and with an :class:`ImagePolicy` that has
+Only real PNG and WebP files are linked or inlined, and with an :class:`ImagePolicy` that has
 ``roots`` only those inside these folders (the run's and the knowledge base's): a
 path from a knowledge-base entry or a run JSON could otherwise name any local file.
 A refused image is shown as a note and listed in :attr:`ImagePolicy.refused`. Text is
@@ -93,9 +93,19 @@ Block = Union[Heading, Para, Bullets, Nav, Table, Figures, Code, Details, Column
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
+def image_type(head: bytes) -> str | None:
+    """The media type of an image file from its first 12 bytes: PNG (captures, plots) or WebP (a probe's
+    recording), the only kinds a run writes; None for anything else."""
+    if head.startswith(PNG_SIGNATURE):
+        return "image/png"
+    if head[:4] == b"RIFF" and head[8:12] == b"WEBP":
+        return "image/webp"
+    return None
+
+
 @dataclass
 class ImagePolicy:
-    """Which image files a report may link or inline: PNGs, inside ``roots`` when roots are given."""
+    """Which image files a report may link or inline: PNGs and WebPs, inside ``roots`` when roots are given."""
 
     roots: tuple[Path, ...] | None = None
     refused: list[str] = field(default_factory=list)
@@ -119,12 +129,12 @@ class ImagePolicy:
             return None
         try:
             with open(real, "rb") as f:
-                head = f.read(len(PNG_SIGNATURE))
+                head = f.read(12)
         except OSError as e:
             self._refuse(f"{path}: cannot be read ({e.strerror or e})")
             return None
-        if head != PNG_SIGNATURE:
-            self._refuse(f"{path}: not a PNG file")
+        if image_type(head) is None:
+            self._refuse(f"{path}: not a PNG or WebP file")
             return None
         return real
 
@@ -234,7 +244,8 @@ def _data_url(path: str, policy: ImagePolicy) -> str | None:
     real = policy.check(path)
     if real is None:
         return None
-    return "data:image/png;base64," + base64.b64encode(real.read_bytes()).decode("ascii")
+    data = real.read_bytes()
+    return f"data:{image_type(data) or 'image/png'};base64," + base64.b64encode(data).decode("ascii")
 
 
 def _html_blocks(blocks: Sequence[Block], policy: ImagePolicy = _DEFAULT_POLICY) -> list[str]:

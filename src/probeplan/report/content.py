@@ -246,6 +246,22 @@ def _evidence_blocks(ev: dict) -> list[Block]:
     return blocks
 
 
+def _media_blocks(media: dict) -> list[Block]:
+    """A probe's recording, its zoomed difference view (pushes) and its force and travel plot, where present."""
+    blocks: list[Block] = []
+    animations = [Figure(media[f"animation_{v}"], f"the probe as it happened ({v} camera)")
+                  for v in ("side", "top") if media.get(f"animation_{v}")]
+    if animations:
+        blocks.append(Figures(animations))
+    if media.get("difference"):
+        blocks.append(Figures([Figure(media["difference"], "side camera, zoomed on the object: before, during, "
+                                                           "after, and where during and after differ from before")]))
+    if media.get("sensing_plot"):
+        blocks.append(Figures([Figure(media["sensing_plot"], "what the robot felt: force and travel of the acting "
+                                                             "end effector over time")]))
+    return blocks
+
+
 def _probe_figures(images: dict, view: str) -> Figures:
     return Figures([Figure(images.get(ph, {}).get(view, ""), f"{_PHASE_WORDS[ph]} ({view})")
                     for ph in ("before", "during", "after")])
@@ -267,6 +283,7 @@ def _probes(run: RunResult) -> list[Block]:
                         f"decided by `{ev.get('method', '')}`."),
                    _probe_figures(images, "side"),
                    Details("the same probe from the top camera", [_probe_figures(images, "top")])]
+        blocks += _media_blocks(ev.get("media") or {})
         blocks += _evidence_blocks(ev)
         if ev.get("sensing"):
             blocks.append(Para(f"The robot's sensing over time (CSV, one row per sample): `{_rel(ev['sensing'], run)}`"))

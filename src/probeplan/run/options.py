@@ -37,6 +37,18 @@ class RunOptions:
     detector: str = "classical"          # perception's detector: classical segmentation, or grounding-dino
     detector_weights: Path | None = None # local Grounding DINO weights ($PROBEPLAN_GDINO when None)
     vit_weights: Path | None = None      # local ViT weights for --probing image+name ($PROBEPLAN_VIT when None)
+    probe_frames: int = 30               # frames recorded of each probe, for its animations (0: none)
+    force: bool = False                  # write into an --out folder that holds files probeplan did not write
+
+    def kept_files(self) -> list[Path]:
+        """Files the run reads or keeps that may live inside --out: never removed as an earlier run's output."""
+        from ..knowledge import resolve_kb_path
+
+        kept = [resolve_kb_path(self.kb)]
+        kind, _, rest = self.llm.strip().partition(":")
+        if kind in ("record", "replay") and rest:
+            kept.append(Path(rest.partition("=")[0]))
+        return kept
 
     def model_stages(self) -> list[str]:
         """The stage flags that ask for a language model, as the user would type them."""

@@ -44,8 +44,18 @@ def run(options: RunOptions, progress: Progress | None = None,
         lab_factory: Callable[[], Lab] | None = None) -> RunResult:
     """Carry out one run and write its files; returns the result (also written to ``out/run.json``).
 
-    ``lab_factory`` makes the lab (default: ``labs.create(options.lab)``).
+    ``lab_factory`` makes the lab (default: ``labs.create(options.lab)``). The files of an earlier run in
+    ``options.out`` are replaced, and a folder of other files is refused unless ``options.force``
+    (:class:`probeplan.outputs.OutputFolder`).
     """
+    from ..outputs import OutputFolder
+
+    options.check()
+    with OutputFolder(options.out, command="run", force=options.force, keep=options.kept_files()):
+        return _run(options, progress, lab_factory)
+
+
+def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[], Lab] | None) -> RunResult:
     from ..lab import labs
     from ..llm.spec import chat_model_or_none
     from ..llm.usage import UsageLedger
@@ -73,6 +83,7 @@ def run(options: RunOptions, progress: Progress | None = None,
                                  f"(available: {', '.join(probers.names())})")
         with KnowledgeBase(resolve_kb_path(options.kb)) as kb:
             lab = (lab_factory or (lambda: labs.create(options.lab)))()
+            lab.frames_per_probe = options.probe_frames     # the report shows each probe as it happened
             try:
                 with progress.stage(f"laying out {scene_source} (seed {options.seed})"):
                     t = time.perf_counter()
