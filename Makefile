@@ -8,15 +8,18 @@ STAMP   := $(VENV)/.probeplan-installed
 # Debian packages the headless renderer needs (EGL through Mesa, on the CPU), and bubblewrap for the
 # plan-script sandbox's private root.
 DEBS    := libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libglvnd0 util-linux bubblewrap
+# ... and what only the tests and the README's pictures need: headless Chromium opens the report.
+TEST_DEBS := chromium
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: setup debs bytecode demo test bench clean
+.PHONY: setup debs test-debs bytecode demo test bench pictures clean
 
 setup: debs $(STAMP) bytecode
 
-debs:
-	@missing=""; for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+debs test-debs: PACKAGES = $(if $(filter test-debs,$@),$(TEST_DEBS),$(DEBS))
+debs test-debs:
+	@missing=""; for p in $(PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
@@ -42,12 +45,17 @@ demo: setup
 	rm -rf out/demo
 	$(VENV)/bin/probeplan run --instance 15 --kb out/demo/kb.sqlite --out out/demo
 
-test: setup
+test: setup test-debs
 	@$(PY) -m pytest -q; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; exit 0; fi; exit $$rc
 
 bench: setup
 	$(VENV)/bin/probeplan bench all --trials 10 --out out/bench
+
+# The README's pictures (docs/images/*.png), made from a real run of instance 15: the report as headless
+# Chromium shows it, a fold's frames over its force and travel plot, a push's zoomed difference view.
+pictures: setup test-debs
+	$(PY) examples/pictures.py docs/images
 
 clean:
 	rm -rf $(VENV) out .pytest_cache

@@ -22,7 +22,8 @@ def test_plan_instance_json_contract(cli):
     assert d["objects"][4] == {"name": "black_1D_line", "properties": ["is_bendable"]}
     assert len(d["plan"]) == 16 and "bend black_1D_line" in d["plan"]
     assert d["valid"] is True and d["optimal"] is True and d["planner"] == "fast-downward-opt"
-    assert d["warnings"] == ["constraint 4 dropped: no foldable object in the instance"]
+    assert d["warnings"] == ["constraint 4 dropped: no foldable object in the instance (the rule: “Every foldable "
+                             "object is folded before it is placed in the bin.”)"]
     assert isinstance(d["time_s"], float) and "class Action:" in d["python_script"]
 
 

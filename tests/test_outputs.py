@@ -129,6 +129,10 @@ def test_a_run_into_the_folder_of_an_earlier_run_leaves_nothing_stale(cli, tmp_p
     before = _tree(out)
     old_probes = {p.split("/")[1] for p in before if p.startswith("probes/")}
     assert len(old_probes) == 2
+    # a warning MuJoCo gives while the run works goes into the run's warnings and report, not MUJOCO_LOG.TXT
+    from probeplan.lab import physics_log
+
+    physics_log._collect("Flex stiffness ill-conditioned in flex 0. Time = 0.0140.")
     code, _, err = cli("run", "--scene", str(second), "--kb", str(kb), "-o", str(out), "--quiet")
     assert code == 0, err
     after = _tree(out)
@@ -138,6 +142,8 @@ def test_a_run_into_the_folder_of_an_earlier_run_leaves_nothing_stale(cli, tmp_p
     # every file there is this run's (or the knowledge base's): what the manifest lists is exactly what is there
     assert set(read_manifest(out)) == after - {MANIFEST} - {p for p in after if p.startswith("kb.sqlite")}
     assert kb.is_file() and run["kb"] == str(kb.resolve())
+    assert "physics: Flex stiffness ill-conditioned in flex 0." in run["warnings"]
+    assert "Flex stiffness ill-conditioned in flex 0." in (out / "report.html").read_text()
     for path in run["files"].values():
         assert Path(path).is_file()
     # a folder of someone else's files is refused before anything runs

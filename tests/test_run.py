@@ -158,6 +158,20 @@ def test_the_html_report_is_self_contained_and_shows_every_stage(offline, work):
     assert links and all((work / "offline" / link).is_file() for link in links)
 
 
+def test_the_report_opens_in_a_browser_with_every_image_loaded_and_nothing_overflowing(offline, work):
+    from probeplan.report.browser import check_page
+
+    for width in (1280, 800):
+        page = check_page(work / "offline" / "report.html", width=width)
+        images = page["images"]
+        # two annotated views, per probed object its three side images and its recording, plot and top views
+        assert len(images) >= 2 + 6 * 5 and all(i["loaded"] and i["width"] > 0 for i in images), \
+            [i for i in images if not i["loaded"]]
+        assert sum(i["kind"].startswith("data:image/webp") for i in images) >= 6
+        assert page["overflowing"] == [], page["overflowing"][:5]
+        assert page["document"] <= page["page"]
+
+
 @pytest.mark.parametrize("args, message", [
     (["--instance", "15", "--naming", "llm"], "--naming llm needs a language model"),
     (["--instance", "15", "--probing", "robot", "--planner", "llm"], "--probing robot and --planner llm need"),

@@ -260,7 +260,9 @@ def active_constraints(objects: Iterable[SceneObject]) -> tuple[list[Constraint]
             kept.append(c)
         else:
             missing = sorted(p.word for p in c.requires - present)
-            warnings.append(f"constraint {c.number} dropped: no {' or '.join(missing)} object in the instance")
+            # the rule is quoted, so a reader need not look up what "constraint 4" says
+            warnings.append(f"constraint {c.number} dropped: no {' or '.join(missing)} object in the instance "
+                            f"(the rule: “{c.text}”)")
     return kept, warnings
 
 

@@ -145,6 +145,7 @@ def probe_cmd(
     force: ForceOption = False,
 ) -> None:
     """Probe one object at the probing station: deform, recover, and capture before / during / after."""
+    from ..lab import physics_log
     from ..lab.simulator import probe_spec
     from ..outputs import OutputFolder
     from ..lab.spec import load_spec_file, resolve_spec
@@ -163,6 +164,7 @@ def probe_cmd(
         result = save_probe(record, out, obj or spec.name, spec.name)
         if decide:
             result["decision"] = decide_probe(record, spec.dimension)
+        result["physics_warnings"] = physics_log.take()
         write_atomically(out / "probe.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
@@ -170,6 +172,8 @@ def probe_cmd(
         console.print(f"{r['object']}: {r['action']} + recover, peak force {s['peak_force_n']:.1f} N, travel "
                       f"{s['achieved_travel_m'] * 1000:.0f}/{s['commanded_travel_m'] * 1000:.0f} mm, "
                       f"{r['sim_time_s']:.2f} s simulated in {r['wall_time_s']:.2f} s -> {out}", soft_wrap=True)
+        for w in r["physics_warnings"]:
+            console.print(f"warning: physics: {w}", soft_wrap=True)
         if "decision" in r:
             d = r["decision"]
             print(f"decision: {d['property']} ({d['word']}), by {d['method']}: {d['evidence_line']}")

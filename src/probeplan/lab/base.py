@@ -208,6 +208,11 @@ class Lab(abc.ABC):
         :class:`ProbeFailed`.
         """
 
+    def physics_warnings(self) -> list[str]:
+        """What the simulator (or the robot's driver) warned about since the last call, each once; none by
+        default. The run reports them in its log, its JSON and its report."""
+        return []
+
     def close(self) -> None:
         """Release resources (renderers, connections)."""
 

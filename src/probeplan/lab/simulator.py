@@ -26,6 +26,9 @@ from .world import camera_poses, light_poses, rng_for, world_config
 def compile_model(xml: str, what: str):
     import mujoco
 
+    from . import physics_log
+
+    physics_log.install()           # MuJoCo's warnings go to the run's log and report, not to MUJOCO_LOG.TXT
     try:
         return mujoco.MjModel.from_xml_string(xml)
     except ValueError as e:
@@ -141,6 +144,11 @@ class MujocoLab(Lab):
         return run_probe(self.specs[index], target, ProbeAction(action), self.cfg,
                          seed=self.seed * 1000 + self._probes, label=target.label or self.specs[index].name,
                          frames=self.frames_per_probe)
+
+    def physics_warnings(self) -> list[str]:
+        from . import physics_log
+
+        return physics_log.take()
 
     def close(self) -> None:
         if self._renderer is not None:

@@ -234,10 +234,16 @@ def _esc(text: str) -> str:
     return html.escape(str(text), quote=True)
 
 
+#: ``[text](path)``: a link to a file beside the report (the only other inline markup the content uses); a
+#: target with a scheme (``javascript:``, ``http:``) is not a file of the run and stays text.
+_LINK = re.compile(r"\[([^\]\n]+)\]\(([^()\s:]+)\)")
+
+
 def _inline(text: str) -> str:
-    """Escape, then turn `code` spans into <code> (the only inline markup the content uses)."""
+    """Escape, then turn `code` spans into <code> and [text](path) into links to the run's files."""
     parts = _esc(text).split("`")
-    return "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(parts)).replace("\n", "<br>")
+    html_text = "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(parts)).replace("\n", "<br>")
+    return _LINK.sub(lambda m: f'<a href="{m.group(2)}">{m.group(1)}</a>', html_text)
 
 
 def _data_url(path: str, policy: ImagePolicy) -> str | None:

@@ -344,8 +344,12 @@ def _domain(run: RunResult) -> list[Block]:
 def _plan(run: RunResult) -> list[Block]:
     blocks: list[Block] = [Heading(2, "5. Plan", "plan")]
     if run.plan:
-        blocks += [Para(f"{run.plan_length} steps by {run.planner}:"),
-                   Bullets([f"`{s}`" for s in run.plan], ordered=True, columns=3 if len(run.plan) > 8 else 1)]
+        rows = []
+        for k, step in enumerate(run.plan, 1):
+            action, _, args = str(step).partition(" ")
+            rows.append([str(k), f"`{action}`", f"`{args}`" if args else ""])
+        blocks += [Para(f"{run.plan_length} steps by {run.planner}, in order:"),
+                   Table(["step", "action", "object"], rows)]
     else:
         blocks.append(Para("The planner returned no plan.", "bad"))
     if len(run.rounds) > 1:
@@ -410,9 +414,10 @@ def _costs(run: RunResult) -> list[Block]:
         blocks.append(Para("No language model was used."))
     files = run.files
     blocks += [Heading(3, "Files"),
-               Para(f"In `{run.out}`; the object's probe images and sensing are under `probes/<name>/`."),
-               Bullets([f"{k.replace('_', ' ')}: `{_rel(v, run)}`" for k, v in files.items() if not k.startswith("round_")],
-                       columns=2)]
+               Para(f"In `{run.out}`; each probed object's images, recording, plot and sensing are under "
+                    "`probes/<name>/`. The links open the files beside this report."),
+               Table(["file", "path"], [[k.replace("_", " "), f"[{_rel(v, run)}]({_rel(v, run)})"]
+                                        for k, v in files.items() if not k.startswith("round_")])]
     return blocks
 
 

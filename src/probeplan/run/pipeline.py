@@ -92,6 +92,7 @@ def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[
                 with progress.stage("finding, naming and learning the objects", bar=True):
                     reasoner = PropertyReasoner(kb, namer, make_prober, out, progress.objects, detector=detector)
                     reasoning = reasoner.run(lab)
+                physics = [f"physics: {w}" for w in lab.physics_warnings()]
             finally:
                 lab.close()
             kb_path = str(kb.path)
@@ -113,6 +114,7 @@ def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[
             chat.close()
 
     result = _result(options, scene, scene_source, kb_path, reasoning, outcome, usage, views, plan_files, timings)
+    result.warnings += physics
     if chat is None and options.llm.strip() != "offline":
         result.warnings.append(f"--llm {options.llm} was given, but every stage ran offline")
     for w in result.warnings:

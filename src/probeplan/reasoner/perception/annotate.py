@@ -65,14 +65,53 @@ def draw(image: np.ndarray, boxes: Sequence[tuple[int, int, int, int] | None], l
         font, fs = cv2.FONT_HERSHEY_SIMPLEX, 0.5 * scale
         for i in present:
             x0, y0, x1, y1 = boxes[i]
+            cv2.rectangle(out, (x0, y0), (x1 - 1, y1 - 1), _BOX_COLOURS[i % len(_BOX_COLOURS)], thick, cv2.LINE_AA)
+        sizes = {i: cv2.getTextSize(labels[i], font, fs, 1) for i in present}
+        spots = place_labels([boxes[i] for i in present], [(tw + 4, th + base + 3) for (tw, th), base in
+                                                            (sizes[i] for i in present)], out.shape[1], out.shape[0])
+        for i, (lx, ly, lw, lh) in zip(present, spots):
             col = _BOX_COLOURS[i % len(_BOX_COLOURS)]
-            cv2.rectangle(out, (x0, y0), (x1 - 1, y1 - 1), col, thick, cv2.LINE_AA)
-            text = labels[i]
-            (tw, th), base = cv2.getTextSize(text, font, fs, 1)
-            ty = y0 - 3 if y0 - th - 4 >= 0 else y1 + th + 3
-            cv2.rectangle(out, (x0, ty - th - 2), (x0 + tw + 4, ty + base - 1), col, -1)
-            cv2.putText(out, text, (x0 + 2, ty - 1), font, fs, (0, 0, 0), 1, cv2.LINE_AA)
+            x0, y0, x1, y1 = boxes[i]
+            if not (ly + lh == y0 or ly == y1) or not x0 - lw < lx < x1:   # moved away: a leader to its box
+                corner = (min(max(lx + lw // 2, x0), x1 - 1), y0 if ly + lh <= y0 else y1 - 1)
+                cv2.line(out, corner, (lx + lw // 2, ly + lh if ly + lh <= y0 else ly), col, 1, cv2.LINE_AA)
+            (tw, th), base = sizes[i]
+            cv2.rectangle(out, (lx, ly), (lx + lw - 1, ly + lh - 1), col, -1)
+            cv2.putText(out, labels[i], (lx + 2, ly + th + 1), font, fs, (0, 0, 0), 1, cv2.LINE_AA)
     return out
+
+
+def _overlap(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
+    return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
+
+
+def place_labels(boxes: Sequence[tuple[int, int, int, int]], sizes: Sequence[tuple[int, int]], width: int,
+                 height: int) -> list[tuple[int, int, int, int]]:
+    """Where each box's label goes, as (x, y, w, h): no two labels overlap, and each stays in the image.
+
+    A label sits just above its box, left-aligned, when that is free; else just below it, then right-aligned
+    above or below; else it is moved up (then down) in steps of its own height until it finds a free place.
+    Labels are placed from the top of the image down, so one above a box is not pushed by those below it.
+    """
+    placed: dict[int, tuple[int, int, int, int]] = {}
+    taken: list[tuple[int, int, int, int]] = []
+    for i in sorted(range(len(boxes)), key=lambda k: (boxes[k][1], boxes[k][0])):
+        x0, y0, x1, y1 = boxes[i]
+        w, h = sizes[i]
+
+        def fit(x: int, y: int) -> tuple[int, int, int, int]:
+            return (min(max(0, x), max(0, width - w)), min(max(0, y), max(0, height - h)), w, h)
+
+        wanted = [(x0, y0 - h), (x0, y1), (x1 - w, y0 - h), (x1 - w, y1)]
+        for step in range(1, max(2, height // max(1, h))):
+            wanted += [(x0, y0 - h - step * h), (x0, y1 + step * h)]
+        # places inside the image as wanted first; then those pushed in from an edge
+        inside = [fit(x, y) for x, y in wanted if 0 <= y <= height - h]
+        candidates = inside + [fit(x, y) for x, y in wanted]
+        spot = next((c for c in candidates if not any(_overlap(c, t) for t in taken)), candidates[0])
+        placed[i] = spot
+        taken.append(spot)
+    return [placed[i] for i in range(len(boxes))]
 
 
 def _pt(p) -> tuple[int, int]:
