@@ -77,6 +77,8 @@ def run_cmd(
         "--timeout", metavar="S", help="Wall-clock limit for running one plan script in the sandbox.")] = 10.0,
     as_json: Annotated[bool, typer.Option("--json", help="Print the run JSON on stdout.")] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress on stderr.")] = False,
+    frames: Annotated[int, typer.Option(
+        "--frames", metavar="N", min=0, help="Frames recorded of each probe for its animations (0: none).")] = 30,
     force: ForceOption = False,
 ) -> None:
     """Run the whole method on a scene: detect, name, look up or probe, plan, validate, report."""
@@ -87,7 +89,7 @@ def run_cmd(
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
                          detector=detector, detector_weights=detector_weights, vit_weights=vit_weights,
-                         force=force)
+                         probe_frames=frames, force=force)
     result = run(options, Progress() if quiet else RichProgress())
     emit(result.to_dict(), as_json, _show)
     if not result.success:
