@@ -133,9 +133,11 @@ def test_a_run_into_the_folder_of_an_earlier_run_leaves_nothing_stale(cli, tmp_p
     from probeplan.lab import physics_log
 
     physics_log._collect("Flex stiffness ill-conditioned in flex 0. Time = 0.0140.")
-    code, _, err = cli("run", "--scene", str(second), "--kb", str(kb), "-o", str(out), "--quiet")
+    code, _, err = cli("run", "--scene", str(second), "--kb", str(kb), "-o", str(out), "--quiet", "--frames", "0")
     assert code == 0, err
     after = _tree(out)
+    assert any(p.endswith("animation_side.webp") for p in before)
+    assert not any(p.endswith(".webp") for p in after)          # no recording asked for, none left over
     new_probes = {p.split("/")[1] for p in after if p.startswith("probes/")}
     assert len(new_probes) == 1 and not new_probes & old_probes
     run = json.loads((out / "run.json").read_text())
