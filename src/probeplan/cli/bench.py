@@ -113,8 +113,8 @@ def _run(names: list[str], *, trials: int, instances: str | None, methods: str |
     summary = result.to_dict()
     emit(summary, as_json, _show)
     if result.failed:
-        console.print(f"probeplan: {result.failed} trial(s) failed; see {out / 'report.md'}. "
-                      "Run the same command again to retry them.")
+        console.print(f"probeplan: {result.failed} trial(s) failed (their errors are in the report); "
+                      "run the same command again to retry them.")
         raise typer.Exit(1)
 
 
