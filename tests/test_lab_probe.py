@@ -213,7 +213,8 @@ def test_probe_through_the_lab_interface_acts_on_what_is_at_the_target():
             lab.probe(ProbeTarget((0.9, 0.9), (0.05, 0.05), 0.05, Dimension.D3), ProbeAction.PUSH)
     fields = set(vars(rec))
     assert fields == {"action", "target", "images", "background", "cameras", "sensing", "sim_time_s",
-                      "wall_time_s", "table_height"}
+                      "wall_time_s", "table_height", "frames"}
+    assert rec.frames == []                  # camera frames, and only when a recording is asked for
     assert set(rec.sensing.extra) <= {"cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "grippers_closed",
                                       "commanded_travel"}  # the robot's own signals, no material numbers
 
