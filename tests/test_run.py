@@ -143,7 +143,7 @@ def test_the_html_report_is_self_contained_and_shows_every_stage(offline, work):
     assert sources and all(s.startswith(("data:image/png;base64,", "data:image/webp;base64,")) for s in sources)
     # every probe's recording (side, and top for a bend or fold), its plot, and a push's difference view
     assert sum(s.startswith("data:image/webp;base64,") for s in sources) >= 6
-    assert html.count("force and travel of the acting end effector") == 6
+    assert html.count('alt="what the robot felt: force and travel of the acting end effector') == 6
     assert "http://" not in html and "https://" not in html and "<link" not in html
     # two annotated views and, per probed object, its three side images
     assert len(sources) >= 2 + 3 * 6
