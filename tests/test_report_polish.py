@@ -78,7 +78,7 @@ def test_link_markup_never_makes_a_scripted_or_external_link():
     assert _inline('[a"b](plan/plan.py)') == '<a href="plan/plan.py">a&quot;b</a>'
 
 
-def test_a_probe_recording_is_inlined_as_webp_and_a_disguised_file_is_not(tmp_path):
+def test_a_probe_recording_is_inlined_as_webp_and_a_disguised_file_is_not(tmp_path, capsys):
     from PIL import Image
     from test_report import _run
 
@@ -96,4 +96,4 @@ def test_a_probe_recording_is_inlined_as_webp_and_a_disguised_file_is_not(tmp_pa
     srcs = re.findall(r'src="([^"]*)"', html)
     assert sum(s.startswith("data:image/webp;base64,") for s in srcs) == 1
     assert "onload" not in html.replace("&lt;svg onload", "")
-    assert "not a PNG or WebP file" in html
+    assert "not a PNG or WebP file" in capsys.readouterr().err
