@@ -10,17 +10,20 @@ TSTAMP  := $(VENV)/.probeplan-test-installed
 # Debian packages the headless renderer needs (EGL through Mesa, on the CPU), bubblewrap for the
 # plan-script sandbox's private root, and binutils for strip.
 DEBS    := libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libglvnd0 util-linux bubblewrap binutils
+# ... and what only the tests and the README's pictures need: headless Chromium opens the report.
+TEST_DEBS := chromium
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: setup setup-test debs bytecode demo gates test bench clean
+.PHONY: setup setup-test debs test-debs bytecode demo gates test bench pictures clean
 
 setup: debs $(STAMP) bytecode
 
-setup-test: setup $(TSTAMP)
+setup-test: setup test-debs $(TSTAMP)
 
-debs:
-	@missing=""; for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+debs test-debs: PACKAGES = $(if $(filter test-debs,$@),$(TEST_DEBS),$(DEBS))
+debs test-debs:
+	@missing=""; for p in $(PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
@@ -66,6 +69,11 @@ test: gates
 
 bench: setup-test
 	$(VENV)/bin/probeplan bench all --trials 10 --out out/bench
+
+# The README's pictures (docs/images/*.png), made from a real run of instance 15: the report as headless
+# Chromium shows it, a fold's frames over its force and travel plot, a push's zoomed difference view.
+pictures: setup test-debs
+	$(PY) examples/pictures.py docs/images
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache .import_linter_cache

@@ -12,6 +12,7 @@ import typer
 
 from .app import app
 from .bench import bench_app
+from .common import ForceOption
 from .kb import KbOption
 from .vision import DetectorOpt, DetectorWeightsOpt, VitWeightsOpt
 
@@ -77,6 +78,9 @@ def run_cmd(
         "--timeout", metavar="S", help="Wall-clock limit for running one plan script in the sandbox.")] = 10.0,
     as_json: Annotated[bool, typer.Option("--json", help="Print the run JSON on stdout.")] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress on stderr.")] = False,
+    frames: Annotated[int, typer.Option(
+        "--frames", metavar="N", min=0, help="Frames recorded of each probe for its animations (0: none).")] = 30,
+    force: ForceOption = False,
 ) -> None:
     """Run the whole method on a scene: detect, name, look up or probe, plan, validate, report."""
     from ..run import RunOptions, run
@@ -85,7 +89,8 @@ def run_cmd(
 
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
-                         detector=detector, detector_weights=detector_weights, vit_weights=vit_weights)
+                         detector=detector, detector_weights=detector_weights, vit_weights=vit_weights,
+                         probe_frames=frames, force=force)
     result = run(options, Progress() if quiet else RichProgress(console))
     emit(result.to_dict(), as_json, _show)
     if not result.success:

@@ -22,6 +22,9 @@ def compile_model(xml: str, what: str):
     """MJCF text → a MuJoCo model; a model MuJoCo refuses is one clear error naming ``what``."""
     import mujoco
 
+    from . import physics_log
+
+    physics_log.install()           # MuJoCo's warnings go to the run's log and report, not to MUJOCO_LOG.TXT
     try:
         return mujoco.MjModel.from_xml_string(xml)
     except ValueError as e:
