@@ -204,7 +204,7 @@ def test_a_malformed_answer_gets_a_correction_then_succeeds(tmp_path):
     correction = m.calls[-1][1][-1]
     assert correction.role == "user" and "'loop' is not a 3D shape" in correction.text
     assert m.usage_report()["by_stage"]["name_objects"] == {"calls": 3, "tokens_in": 0, "tokens_out": 0,
-                                                             "corrections": 1}
+                                                             "corrections": 1, "cost_usd": 0.0, "unpriced_calls": 0}
 
 
 def test_after_the_corrections_the_stage_fails_naming_itself_and_quoting_the_answer(tmp_path):
@@ -251,7 +251,7 @@ def test_structural_faults_are_corrected(tmp_path):
     obj_src = generate_predicates(m, objs)
     assert "lacks the field(s) is_compressible" in m.calls[-1][1][-1].text
     act_src = generate_actions(m, obj_src, objs)
-    assert "class Action lacks the method(s)" in m.calls[-1][1][-1].text
+    assert "Action.pick must take (self, obj, box)" in m.calls[-1][1][-1].text
     assert act_src.startswith(ACTION_SKELETON.splitlines()[0]) and "    def push(self, obj, box):" in act_src
     init = initial_state(m, objs, obj_src)
     assert "must have is_plastic=True" in m.calls[-1][1][-1].text

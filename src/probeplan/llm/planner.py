@@ -27,7 +27,7 @@ from ..planning.script import render_main
 from .chat import ChatModel
 from .conversation import DEFAULT_CORRECTIONS
 from .parsing import main_block
-from .script import INIT_HEADER, assemble_script, plan_of
+from .script import INIT_HEADER, assemble_script, instance_variables, plan_of
 from .session import ScriptWriter
 from .spec import create_chat_model
 
@@ -84,6 +84,7 @@ class LLMPlanner(Planner):
         self.domain = domain
         self.corrections = corrections
         self.writer: ScriptWriter | None = None
+        self._regenerated: str | None = None       # the part the last replanning round wrote again
         self._task_key: dict | None = None
 
     def prepare(self, problem: PlanningProblem) -> PlanningProblem:
@@ -113,9 +114,12 @@ class LLMPlanner(Planner):
         return self.writer.goal_table if self.writer is not None else ""
 
     def script_with_plan(self, problem: PlanningProblem, plan: Plan) -> str:
-        """The script as written so far (classes, actions, initial state) with ``plan`` as its ``__main__`` block."""
+        """The script as written so far (classes, actions, initial state) with ``plan`` as its ``__main__`` block;
+        each object is called by the variable of the model's initial state, which may number the objects in
+        its own order."""
         w = self._writer_for(problem)
-        return assemble_script(w.object_src, w.action_src, w.init_src, render_main(problem.instance, plan))
+        variables = {name: var for var, name in instance_variables(w.init_src).items()}
+        return assemble_script(w.object_src, w.action_src, w.init_src, render_main(problem.instance, plan, variables))
 
     def _writer_for(self, problem: PlanningProblem) -> ScriptWriter:
         if self.writer is None or self._task_key != problem.task.to_dict():
@@ -129,13 +133,19 @@ class LLMPlanner(Planner):
         script = writer.replan(feedback.exe) if feedback is not None and writer.plan_src else writer.write_plan()
         plan, skipped = plan_steps(script)
         message = f"plan calls not read as steps: {'; '.join(skipped)}" if skipped else None
+        details = {"llm": self.chat.usage_report(), "goal_table": writer.goal_table, "plan_block": plan_of(script)}
+        if feedback is not None:
+            # what this round wrote again: the part the failure pointed to, then the plan
+            details["regenerated"] = [p for p in (self._regenerated,) if p and p != "plan"] + ["plan"]
         return PlanResult(plan, self.name, time.perf_counter() - start, script, solved=bool(plan.steps),
-                          message=message, details={"llm": self.chat.usage_report(), "goal_table": writer.goal_table,
-                                                    "plan_block": plan_of(script)})
+                          message=message, details=details)
 
     def regenerate_actions(self, problem: PlanningProblem, feedback: "Feedback") -> PlanningProblem:
+        """Replanning step 1: write again the part of the script the failure points to — the actions (broken
+        rules, goal not reached, an error inside a method), the initial state (an error at an ``Object(...)``
+        line, e.g. a field the class lacks), the object classes, or nothing but the plan (an error in it)."""
         writer = self._writer_for(problem)
-        writer.regenerate_actions(feedback.exe)
+        self._regenerated = writer.repair(feedback.verdict)
         return problem.with_domain_python(writer.object_src + "\n\n\n" + writer.action_src + "\n")
 
 
