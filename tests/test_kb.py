@@ -233,9 +233,16 @@ def test_import_replace_makes_the_file_the_whole_knowledge_base(kb):
     ({"format": EXPORT_FORMAT, "entries": [{"name": "red_3D_cuboid", "properties": ["is_rigid"]},
                                            {"name": "blue_3D_cuboid", "properties": ["is_wobbly"]}]},
      r"entry 2 \(blue_3D_cuboid\): unknown property 'is_wobbly'"),
-    ({"format": EXPORT_FORMAT, "entries": [{"name": "red_3D_cuboid", "properties": ["is_rigid"]},
-                                           {"name": "red_3D_cuboid_2", "properties": ["is_plastic"]}]},
+    ({"format": "probeplan-kb/1", "entries": [{"name": "red_3D_cuboid", "properties": ["is_rigid"]},
+                                              {"name": "red_3D_cuboid_2", "properties": ["is_plastic"]}]},
      "red_3D_cuboid appears more than once"),
+    ({"format": "probeplan-kb/1", "entries": [{"name": "red_3D_cuboid", "properties": ["is_rigid"], "variant": 2}]},
+     r"unknown field\(s\) in entry: variant"),
+    ({"format": EXPORT_FORMAT, "entries": [{"name": "red_3D_cuboid", "properties": ["is_rigid"], "variant": 1},
+                                           {"name": "red_3D_cuboid_2", "properties": ["is_plastic"], "variant": 1}]},
+     "red_3D_cuboid variant 1 appears more than once"),
+    ({"format": EXPORT_FORMAT, "entries": [{"name": "red_3D_cuboid", "properties": ["is_rigid"], "variant": 0}]},
+     "variant must be a whole number from 1"),
 ])
 def test_bad_import_is_refused_and_changes_nothing(kb, data, message):
     before = _fill(kb)
@@ -295,7 +302,7 @@ def test_cli_add_show_list_forget(cli, tmp_path):
     assert added["provenance"] == "probed" and added["evidence"] == {"images": ["a.png"], "ratio": 0.9}
 
     code, out, _ = cli("kb", "show", "red_3D_cuboid", "--kb", db, "--json")
-    assert code == 0 and json.loads(out) == added
+    assert code == 0 and json.loads(out)["variants"] == [added] and added["variant"] == 1
     code, out, _ = cli("kb", "show", "red_3D_cuboid", "--kb", db)
     assert code == 0 and "is_compressible, is_plastic" in out and "probed" in out
 

@@ -74,7 +74,7 @@ def test_unseen_objects_are_probed_once_per_base_name_and_learned(duplicate_scen
     lab = CountingLab(duplicate_scene)
     prober = ScriptedProber(ANSWERS)
     with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
-        result = PropertyReasoner(kb, namers.create("offline"), prober, tmp_path / "out").run(lab)
+        result = PropertyReasoner(kb, namers.create("offline"), prober, tmp_path / "out", policy="trust").run(lab)
         names = [o.name for o in result.objects]
         assert sorted(names) == ["black_1D_line", "white_3D_cuboid", "white_3D_cuboid_2"]
         # the duplicate shares the entry its twin just wrote: probed once, then found in K
@@ -83,6 +83,11 @@ def test_unseen_objects_are_probed_once_per_base_name_and_learned(duplicate_scen
         assert by_name["white_3D_cuboid_2"].source == "kb"
         assert {by_name["white_3D_cuboid"].source, by_name["black_1D_line"].source} == {"probed"}
         assert by_name["white_3D_cuboid_2"].properties == {Property.RIGID}
+        assert by_name["white_3D_cuboid_2"].kb_status == "trusted"
+        # sharing one unchecked decision is said, for every object of the shared name
+        assert by_name["white_3D_cuboid_2"].kb["lookalike_warning"]
+        assert any(w.startswith("white_3D_cuboid_2: possible look-alike") for w in result.warnings)
+        assert result.kb_counts() == {"trusted": 1, "confirmed": 0, "contradicted": 0, "probed": 2}
         # the action follows the dimension
         assert dict(prober.calls) == {"white_3D_cuboid": ProbeAction.PUSH, "black_1D_line": ProbeAction.BEND}
 
@@ -113,7 +118,7 @@ def test_a_second_run_probes_nothing(duplicate_scene, tmp_path):
             made.append(1)
             return ScriptedProber(ANSWERS)
 
-        again = PropertyReasoner(kb, namers.create("offline"), factory, tmp_path / "b").run(lab)
+        again = PropertyReasoner(kb, namers.create("offline"), factory, tmp_path / "b", policy="trust").run(lab)
         assert [o.source for o in again.objects] == ["kb"] * 3
         assert lab.probes == [] and made == []      # no action, and the prober was never even created
         assert again.timings["probe"] == 0.0 and not (tmp_path / "b" / "probes").exists()
@@ -125,7 +130,7 @@ def test_known_objects_keep_what_k_says(duplicate_scene, tmp_path):
         kb.put(Entry("white_3D_cuboid", {Property.PLASTIC}, Provenance.MANUAL, {"said": "a person"}))
         lab = CountingLab(duplicate_scene)
         prober = ScriptedProber(ANSWERS)
-        result = PropertyReasoner(kb, namers.create("offline"), prober).run(lab)
+        result = PropertyReasoner(kb, namers.create("offline"), prober, policy="trust").run(lab)
         by_name = {o.name: o for o in result.objects}
         assert by_name["white_3D_cuboid"].properties == {Property.PLASTIC}
         assert by_name["white_3D_cuboid"].provenance == "manual"
@@ -138,8 +143,54 @@ def test_inconsistent_knowledge_is_used_with_a_warning(duplicate_scene, tmp_path
     with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
         kb.put(Entry("black_1D_line", {Property.COMPRESSIBLE}))
         kb.put(Entry("white_3D_cuboid", {Property.RIGID}))
-        result = PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS)).run(CountingLab(duplicate_scene))
+        result = PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS),
+                                  policy="trust").run(CountingLab(duplicate_scene))
         assert any("black_1D_line" in w and "is_compressible" in w for w in result.warnings)
+
+
+def test_confirm_checks_every_hit_and_twin_and_catches_a_look_alike(duplicate_scene, tmp_path):
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        # what a person once said about the block is wrong: the check finds it rigid
+        kb.put(Entry("white_3D_cuboid", {Property.PLASTIC}, Provenance.MANUAL, {"said": "a person"}))
+        lab, prober = CountingLab(duplicate_scene), ScriptedProber(ANSWERS)
+        result = PropertyReasoner(kb, namers.create("offline"), prober, tmp_path / "out").run(lab)
+        by_name = {o.name: o for o in result.objects}
+        first, twin = by_name["white_3D_cuboid"], by_name["white_3D_cuboid_2"]
+        assert first.kb_status == "contradicted" and first.properties == {Property.RIGID}
+        assert first.kb["check"]["agreed"] is False and first.kb["check"]["stored_properties"] == ["is_plastic"]
+        assert first.kb["new_variant"] and first.kb["stored_as"] == 2
+        assert any(w.startswith("white_3D_cuboid: look-alike") and "is_rigid" in w for w in result.warnings)
+        # the twin is checked too, against the variant that now looks most like it (the one its twin just
+        # stored, with a measured size and colour; the manual entry has none), and the check agrees
+        assert twin.kb_status == "confirmed" and twin.properties == {Property.RIGID} and twin.kb["variant"] == 2
+        assert twin.kb["similarity"] > 0.9 and twin.kb["check"]["agreed"] is True
+        assert by_name["black_1D_line"].kb_status == "probed"
+        assert len(lab.probes) == 3 and result.check_cost()["checks"] == 2 and result.check_cost()["probes"] == 2
+        variants = kb.variants("white_3D_cuboid")
+        assert [(v.variant, v.properties) for v in variants] == [(1, {Property.PLASTIC}), (2, {Property.RIGID})]
+        assert variants[1].signature["size"]["height_m"] > 0 and variants[1].signature["colour"]["name"] == "white"
+        assert variants[1].signature["fingerprint"]["property"] == "is_rigid"
+        check_png = Path(first.kb["check"]["images"]["after"]["top"])
+        assert check_png.is_file() and check_png.parent.name == "white_3D_cuboid" and check_png.parent.parent.name == "checks"
+
+        # next run, same K: the checks now agree with the variant they find and say so
+        lab2 = CountingLab(duplicate_scene)
+        again = PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), tmp_path / "b").run(lab2)
+        assert [o.kb_status for o in again.objects] == ["confirmed"] * 3
+        assert again.kb_counts() == {"trusted": 0, "confirmed": 3, "contradicted": 0, "probed": 0}
+        assert all(o.properties == {ANSWERS["_".join(o.name.split("_")[:3])]} for o in again.objects)
+        assert len(kb.variants("white_3D_cuboid")) == 2 and len(lab2.probes) == 3
+        assert kb.variants("black_1D_line")[0].checks[-1]["measured_property"] == "is_bendable"
+
+
+def test_probe_policy_ignores_k_for_deciding_and_fills_it(duplicate_scene, tmp_path):
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        kb.put(Entry("white_3D_cuboid", {Property.PLASTIC}, Provenance.MANUAL))
+        lab = CountingLab(duplicate_scene)
+        result = PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), policy="probe").run(lab)
+        assert [o.kb_status for o in result.objects] == ["probed"] * 3 and len(lab.probes) == 3
+        assert {o.name: o.properties for o in result.objects}["white_3D_cuboid"] == {Property.RIGID}
+        assert [v.properties for v in kb.variants("white_3D_cuboid")] == [{Property.PLASTIC}, {Property.RIGID}]
 
 
 def test_a_prober_answer_the_dimension_forbids_is_refused(duplicate_scene, tmp_path):

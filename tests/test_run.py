@@ -77,7 +77,8 @@ def test_offline_run_probes_every_unseen_object_and_validates(offline, work):
 
 
 def test_a_second_run_on_the_same_kb_finds_every_object_and_probes_nothing(offline, work):
-    again = run_json("--kb", str(work / "offline.sqlite"), "--out", str(work / "again"))
+    # the paper's Alg. 1: a name found in K is used as stored (the default policy would check it first)
+    again = run_json("--kb", str(work / "offline.sqlite"), "--kb-policy", "trust", "--out", str(work / "again"))
     assert [o["source"] for o in again["objects"]] == ["kb"] * 6 and again["probed"] == 0
     assert {o["name"]: o["properties"] for o in again["objects"]} == \
         {o["name"]: o["properties"] for o in offline["objects"]}
@@ -107,7 +108,7 @@ def test_replayed_language_model_run_completes_and_validates(replayed):
 
 def test_a_cassette_whose_first_plan_breaks_a_rule_is_repaired_with_one_replan(replayed, work):
     data = run_json(*LLM_STAGES, "--llm", f"replay:{CASSETTES / 'instance15_replan.json'}",
-                    "--kb", str(work / "llm.sqlite"), "--out", str(work / "replan"))
+                    "--kb", str(work / "llm.sqlite"), "--kb-policy", "trust", "--out", str(work / "replan"))
     assert data["success"] and data["replans"] == 1
     first, last = data["rounds"]
     assert first["case"] == "I" and not first["success"] and first["semantic_errors"]
@@ -127,7 +128,7 @@ def test_a_cassette_whose_first_plan_breaks_a_rule_is_repaired_with_one_replan(r
 def test_hybrids(replayed, work, cli, stages, planner, calls):
     code, out, err = cli("run", "--instance", "15", *stages, "--llm",
                          f"replay:{CASSETTES / 'instance15.json'}", "--kb", str(work / "llm.sqlite"),
-                         "--out", str(work / "hybrid"), "--json", "--quiet")
+                         "--kb-policy", "trust", "--out", str(work / "hybrid"), "--json", "--quiet")
     assert code == 0, err
     data = json.loads(out)
     assert data["success"] and data["planner"] == planner and data["llm_calls"] == calls
@@ -196,7 +197,8 @@ def test_a_scene_file_with_a_repeated_object(tmp_path, cli):
     assert code == 0, err
     data = json.loads(out)
     assert [o["name"] for o in data["objects"]] == ["white_3D_cuboid", "white_3D_cuboid_2"]
-    assert [o["source"] for o in data["objects"]] == ["probed", "kb"]       # one probe for the shared base entry
+    assert [o["source"] for o in data["objects"]] == ["probed", "kb"]       # one decision for the shared base entry
+    assert [o["kb_status"] for o in data["objects"]] == ["probed", "confirmed"]   # the twin is checked (confirm)
     assert data["objects"][0]["properties"] == data["objects"][1]["properties"]
     assert data["scene"]["name"] == "two_blocks" and data["success"]
     assert len(data["plan"]) == data["optimal_length"]

@@ -42,6 +42,7 @@ class StageChoices:
     domain: str
     planner: str
     llm: str
+    kb_policy: str = "confirm"    # what a knowledge-base hit was worth: trust, confirm or probe
 
 
 @dataclass
@@ -96,6 +97,9 @@ class RunResult:
     objects: list[JSON]                       # per object: name, properties, source ("probed" / "kb"), evidence …
     probed: int
     known: int
+    kb_policy: str                            # trust, confirm or probe (docs/knowledge.md)
+    kb_counts: dict[str, int]                 # objects trusted, confirmed, contradicted (look-alike found), probed
+    kb_checks: JSON                           # what the checks of K hits cost: checks, probes, seconds, robot_s
     naming: JSON
     detections: list[JSON]
     constraints: list[int]

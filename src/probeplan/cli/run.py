@@ -12,7 +12,7 @@ import typer
 
 from . import app
 from .bench import bench_app
-from .kb import KbOption
+from .kb import KbOption, KbPolicyOption
 from .vision import DetectorOpt, DetectorWeightsOpt, VitWeightsOpt
 
 InstanceOption = Annotated[Optional[int], typer.Option(
@@ -31,12 +31,23 @@ def _show(d: dict) -> None:
     from rich.table import Table
 
     table = Table(show_lines=False)
-    for col in ("object", "property", "source"):
+    for col in ("object", "property", "source", "knowledge base"):
         table.add_column(col)
     for o in d["objects"]:
-        table.add_row(o["name"], ", ".join(o["properties"]), o["source"])
+        kb = o.get("kb") or {}
+        status = o.get("kb_status", "")
+        if kb.get("variant") and status != "probed":
+            status += f" (#{kb['variant']})"
+        if kb.get("lookalike_warning"):
+            status += " look-alike?" if o.get("kb_status") == "trusted" else " look-alike"
+        table.add_row(o["name"], ", ".join(o["properties"]), o["source"], status)
     Console().print(table)
     print(f"objects: {len(d['objects'])} ({d['probed']} probed, {d['known']} from the knowledge base {d['kb']})")
+    if "kb_counts" in d:
+        c, k = d["kb_counts"], d["kb_checks"]
+        print(f"knowledge base (policy {d['kb_policy']}): {c['trusted']} trusted, {c['confirmed']} confirmed, "
+              f"{c['contradicted']} contradicted (look-alike found), {c['probed']} probed; "
+              f"checks cost {k['probes']} probe(s), {k['seconds']:.1f} s")
     print(f"plan ({d['plan_length']} steps, shortest possible {d['optimal_length']}, planner {d['planner']}):")
     for i, step in enumerate(d["plan"], 1):
         print(f"  {i:3d}. {step}")
@@ -58,6 +69,7 @@ def run_cmd(
     scene: SceneOption = None,
     seed: SeedOption = 0,
     kb: KbOption = None,
+    kb_policy: KbPolicyOption = None,
     naming: Annotated[str, typer.Option("--naming", metavar="offline|llm", help="Who names the objects.")] = "offline",
     probing: Annotated[str, typer.Option(
         "--probing", metavar="measured|image|image+name|robot|robot+tree",
@@ -84,7 +96,8 @@ def run_cmd(
 
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
-                         detector=detector, detector_weights=detector_weights, vit_weights=vit_weights)
+                         detector=detector, detector_weights=detector_weights, vit_weights=vit_weights,
+                         kb_policy=kb_policy)
     result = run(options, Progress() if quiet else RichProgress())
     emit(result.to_dict(), as_json, _show)
     if not result.success:
@@ -97,14 +110,16 @@ def bench_run_cmd(
     instance: Annotated[int, typer.Option("--instance", metavar="N", min=1, max=38, help="Paper instance to run.")] = 15,
     repeats: Annotated[int, typer.Option("--repeats", "-r", metavar="N", min=1, help="Timed runs of each kind.")] = 3,
     seed: SeedOption = 0,
+    kb_policy: KbPolicyOption = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the figures as JSON on stdout.")] = False,
 ) -> None:
     """Wall time of `probeplan run` with an empty knowledge base and with every object known."""
+    from ..knowledge import resolve_policy
     from ..run.benchmark import bench_run, show
 
     from .common import emit
 
-    data = bench_run(out, instance=instance, repeats=repeats, seed=seed)
+    data = bench_run(out, instance=instance, repeats=repeats, seed=seed, kb_policy=resolve_policy(kb_policy).value)
     emit(data, as_json, show)
     if not data["targets_met"]:
         raise typer.Exit(1)

@@ -82,14 +82,36 @@ def _parse_properties(values: Any) -> frozenset[Property]:
     return props
 
 
+def _parse_variant(value: Any) -> int | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ProbeplanError(f"variant must be a whole number from 1, got {value!r}")
+    return int(value)
+
+
+def _parse_checks(value: Any) -> list:
+    if value is None:
+        return []
+    if not isinstance(value, (list, tuple)) or not all(isinstance(c, Mapping) for c in value):
+        raise ProbeplanError("checks must be a list of JSON objects")
+    return [normalise_evidence(c) for c in value]
+
+
 @dataclass(frozen=True)
 class Entry:
-    """What K knows about one object, keyed by the object's base name (no ``_2`` suffix).
+    """What K knows about one variant of an object, keyed by the base name (no ``_2`` suffix) and a number.
+
+    One name may hold several variants: look-alikes that share the name but
+    behave differently (one per distinct mechanical fingerprint). ``signature``
+    is what was measured of the object — its size, its colour and, once
+    probed, its fingerprint (see :mod:`.signature`); ``checks`` lists the
+    robot's later checks that agreed with this variant (newest last).
 
     The constructor validates and normalises: a duplicate name such as
     ``red_3D_cuboid_2`` becomes ``red_3D_cuboid``, properties may be given as
-    strings, evidence becomes plain JSON data. Timestamps are set by the store;
-    ``None`` means "not stored yet".
+    strings, evidence and signature become plain JSON data. Timestamps and the
+    variant number are set by the store; ``None`` means "not stored yet".
     """
 
     name: str
@@ -98,6 +120,9 @@ class Entry:
     evidence: dict = field(default_factory=dict)
     created_at: str | None = None
     updated_at: str | None = None
+    variant: int | None = None
+    signature: dict = field(default_factory=dict)
+    checks: list = field(default_factory=list)
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__  # frozen: normalise once, here
@@ -106,6 +131,9 @@ class Entry:
         set_(self, "provenance", Provenance.parse(self.provenance.value if isinstance(self.provenance, Provenance)
                                                   else self.provenance))
         set_(self, "evidence", normalise_evidence(self.evidence))
+        set_(self, "variant", _parse_variant(self.variant))
+        set_(self, "signature", normalise_evidence(self.signature))
+        set_(self, "checks", _parse_checks(self.checks))
         for attr in ("created_at", "updated_at"):
             value = getattr(self, attr)
             if value is not None:
@@ -119,7 +147,15 @@ class Entry:
             "evidence": self.evidence,
             "created_at": self.created_at,
             "updated_at": self.updated_at,
+            "variant": self.variant,
+            "signature": self.signature,
+            "checks": self.checks,
         }
+
+    @property
+    def label(self) -> str:
+        """``name`` with its variant number, e.g. ``white_3D_cylinder#2``."""
+        return f"{self.name}#{self.variant}" if self.variant is not None else self.name
 
     @classmethod
     def from_dict(cls, data: Any, default_provenance: Provenance = Provenance.MANUAL) -> "Entry":
@@ -141,8 +177,13 @@ class Entry:
             evidence=data.get("evidence"),
             created_at=data.get("created_at"),
             updated_at=data.get("updated_at"),
+            variant=data.get("variant"),
+            signature=data.get("signature"),
+            checks=data.get("checks"),
         )
 
 
-#: The name of the export/import file format.
-EXPORT_FORMAT = "probeplan-kb/1"
+#: The name of the export/import file format (version 2: entries are variants with signatures).
+EXPORT_FORMAT = "probeplan-kb/2"
+#: Older export formats that import still reads.
+READABLE_FORMATS = ("probeplan-kb/1", EXPORT_FORMAT)

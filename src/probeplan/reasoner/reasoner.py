@@ -2,15 +2,31 @@
 
 For every object on the table, in the namer's order:
 
-1. look its base name up in the knowledge base K — a hit gives its properties
-   with no action (source ``kb``);
-2. otherwise act on it: the probing action follows from its dimension (bend a
-   1D object, fold a 2D one, push a 3D one), the prober decides the property
-   from what the robot saw and felt, and the result goes into K with its
-   evidence (source ``probed``), so the next run needs no action.
+1. look its base name up in the knowledge base K, with the size and colour
+   perception measured (its visual signature): a hit is the variant of that
+   name that best matches, with how similar it looks;
+2. what a hit is worth depends on the policy (:class:`~probeplan.knowledge.KbPolicy`):
+   ``trust`` uses it as stored (paper Alg. 1; status ``trusted``), warning
+   when the name has several variants, the signature does not fit, or the
+   name is shared in the scene; ``confirm`` first has the robot check it
+   (status ``confirmed`` when the check agrees, ``contradicted`` when it finds
+   a look-alike, which is then decided afresh and stored as a variant);
+   ``probe`` ignores K for deciding;
+3. an object with no hit (or under ``probe``) is acted on: the probing action
+   follows from its dimension (bend a 1D object, fold a 2D one, push a 3D
+   one), the prober decides the property from what the robot saw and felt,
+   and the result goes into K with its evidence and signature (status
+   ``probed``).
 
-Repeated objects (``red_3D_cuboid_2``) share their base entry: the first is
-probed, the others are found in K.
+Repeated objects (``red_3D_cuboid_2``) are looked up like any other: under
+``trust`` they share the decision their twin stored, under ``confirm`` each is
+checked.
+
+The check of a hit is the action of the object's dimension — the only action
+of the robot that separates the properties a look-alike of that dimension can
+have — and its decision is compared with the stored variant; its cost (probes
+and seconds) is recorded. When the check disagrees its probe already holds
+everything a fresh decision needs, so a look-alike costs no second probe.
 
 A probe can fail and still be worth another try: the lab reports an unstable
 simulation, or the prober refuses a record in which the grippers did not hold
@@ -28,7 +44,8 @@ from pathlib import Path
 from typing import Callable
 
 from ..images import save_png
-from ..knowledge import Entry, KnowledgeBase, Provenance
+from ..knowledge import Entry, KbPolicy, KnowledgeBase, Match, Provenance
+from ..knowledge.signature import fingerprint, fingerprint_similarity, visual_signature
 from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, Views
 from ..model import (
     ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task, possible_properties,
@@ -40,6 +57,14 @@ from .probing import ProbeDecision, Prober
 #: Where an object's properties came from in this run.
 SOURCE_KB = "kb"
 SOURCE_PROBED = "probed"
+
+#: What the knowledge base did for an object: used as stored, checked and agreed, checked and
+#: found a look-alike (decided afresh), or nothing (probed because unknown or under ``probe``).
+STATUS_TRUSTED = "trusted"
+STATUS_CONFIRMED = "confirmed"
+STATUS_CONTRADICTED = "contradicted"
+STATUS_PROBED = "probed"
+STATUSES = (STATUS_TRUSTED, STATUS_CONFIRMED, STATUS_CONTRADICTED, STATUS_PROBED)
 
 #: How many times an object is probed again after a failed attempt before the reasoner gives up.
 PROBE_RETRIES = 2
@@ -78,12 +103,15 @@ class ReasonedObject:
     evidence: dict
     probe: ProbeFiles | None = None          # only when probed in this run
     decision: ProbeDecision | None = None
+    kb_status: str = STATUS_PROBED           # one of STATUSES
+    kb: dict = field(default_factory=dict)   # variant used, similarity, variants of the name, the check, warnings
 
     def scene_object(self) -> SceneObject:
         return SceneObject(self.name, self.properties)
 
     def to_dict(self) -> dict:
         return {"name": self.name, "properties": sorted(p.value for p in self.properties), "source": self.source,
+                "kb_status": self.kb_status, "kb": self.kb,
                 "provenance": self.provenance, "evidence": self.evidence,
                 "detection": {"index": self.detection.index, "perception_name": self.detection.name,
                               "position": [round(v, 4) for v in self.detection.position],
@@ -101,9 +129,26 @@ class Reasoning:
     naming: dict = field(default_factory=dict)
     timings: dict[str, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    kb_policy: str = KbPolicy.CONFIRM.value
 
     def task(self, instruction: str) -> Task:
         return Task([o.scene_object() for o in self.objects], instruction)
+
+    def kb_counts(self) -> dict[str, int]:
+        """How many objects were trusted, confirmed, contradicted (look-alike found) and probed."""
+        return {s: sum(o.kb_status == s for o in self.objects) for s in STATUSES}
+
+    def check_cost(self) -> dict:
+        """What the checks of K hits cost: how many, how many probes, how many seconds of probing and deciding."""
+        checks = [o.kb["check"] for o in self.objects if o.kb.get("check")]
+        return {"checks": len(checks), "probes": sum(c["probes"] for c in checks),
+                "seconds": round(sum(c["seconds"] for c in checks), 3)}
+
+
+def object_signature(detection: DetectedObject) -> dict:
+    """The visual part of an object's signature: its footprint and height in metres, and its colour."""
+    fp = detection.measurements.footprint
+    return visual_signature(fp.length, fp.width, detection.height, detection.color, detection.rgb)
 
 
 def save_probe(record: ProbeRecord, directory: Path) -> ProbeFiles:
@@ -131,10 +176,11 @@ class PropertyReasoner:
 
     def __init__(self, kb: KnowledgeBase, namer: Namer, prober: Prober | Callable[[], Prober],
                  out_dir: Path | None = None, progress: Progress | None = None, detector=None,
-                 retries: int = PROBE_RETRIES) -> None:
+                 retries: int = PROBE_RETRIES, policy: KbPolicy | str = KbPolicy.CONFIRM) -> None:
         if retries < 0:
             raise ProbeplanError(f"probe retries must be 0 or more, got {retries}")
         self.retries = int(retries)
+        self.policy = policy if isinstance(policy, KbPolicy) else KbPolicy.parse(policy)
         self.kb = kb
         self.detector = detector          # None: perception's default (classical segmentation)
         self.namer = namer
@@ -172,7 +218,10 @@ class PropertyReasoner:
             raise ProbeplanError(f"naming gave the same name to several objects: {', '.join(dupes)}")
 
         timings.update(probe=0.0, decide=0.0, kb=0.0, save=0.0)
-        reasoning = Reasoning([], perception, background, self.namer.details(), timings)
+        reasoning = Reasoning([], perception, background, self.namer.details(), timings,
+                              kb_policy=self.policy.value)
+        self._shared = {b for b in (ObjectName.parse(x).base for x in names)
+                        if sum(ObjectName.parse(y).base == b for y in names) > 1}
         for i, obj in enumerate(named):
             reasoning.objects.append(self._settle(lab, obj, i, len(named), reasoning))
         self.progress("properties known", len(named), len(named))
@@ -184,31 +233,116 @@ class PropertyReasoner:
         timings = reasoning.timings
         dim = ObjectName.parse(obj.name).dimension
         allowed = possible_properties(dim)
-        t = time.perf_counter()
-        entry = self.kb.get(obj.name)
-        timings["kb"] += time.perf_counter() - t
-        if entry is not None:
-            self.progress(f"{obj.name}: known ({', '.join(sorted(p.word for p in entry.properties))})", i + 1, n)
-            odd = set(entry.properties) - set(allowed)
-            if odd:
-                reasoning.warnings.append(
-                    f"{obj.name}: the knowledge base says {', '.join(sorted(p.value for p in odd))}, which a "
-                    f"{dim.value} object cannot have; used as stored")
-            return ReasonedObject(obj.name, obj.detection, entry.properties, SOURCE_KB, entry.provenance.value,
-                                  entry.evidence)
+        signature = object_signature(obj.detection)
+        match = None
+        if self.policy is not KbPolicy.PROBE:
+            t = time.perf_counter()
+            match = self.kb.lookup(obj.name, signature)
+            timings["kb"] += time.perf_counter() - t
+        if match is None:
+            return self._probe_and_learn(lab, obj, i, n, reasoning, signature)
+        entry = match.entry
+        odd = set(entry.properties) - set(allowed)
+        if odd:
+            reasoning.warnings.append(
+                f"{obj.name}: the knowledge base says {', '.join(sorted(p.value for p in odd))}, which a "
+                f"{dim.value} object cannot have; used as stored")
+        if self.policy is KbPolicy.TRUST:
+            return self._trust(obj, match, i, n, reasoning)
+        return self._confirm(lab, obj, match, i, n, reasoning, signature)
 
+    def _kb_facts(self, match: Match) -> dict:
+        return {"variant": match.entry.variant, "similarity": match.similarity,
+                "variants": [{"variant": e.variant, "properties": sorted(p.value for p in e.properties),
+                              "similarity": sim} for e, sim in sorted(match.ranked, key=lambda es: es[0].variant or 0)]}
+
+    def _trust(self, obj: NamedObject, match: Match, i: int, n: int, reasoning: Reasoning) -> ReasonedObject:
+        """Paper Alg. 1: the hit is used as stored; what makes it doubtful is said, not checked."""
+        entry, base = match.entry, ObjectName.parse(obj.name).base
+        words = ", ".join(sorted(p.word for p in entry.properties))
+        self.progress(f"{obj.name}: known ({words}), trusted", i + 1, n)
+        doubts = []
+        if len(match.ranked) > 1:
+            kinds = "; ".join(f"#{e.variant} {', '.join(sorted(p.value for p in e.properties))}"
+                              for e in match.variants)
+            doubts.append(f"the knowledge base holds {len(match.ranked)} variants of {base} ({kinds}), which "
+                          f"look alike; trusted {entry.label} without a check")
+        if match.mismatch:
+            doubts.append(f"its measured size and colour do not match {entry.label} (similarity "
+                          f"{match.similarity:.2f}); trusted without a check")
+        if base in self._shared:
+            doubts.append(f"several objects in this scene are named {base} and share one decision "
+                          f"without a check")
+        warnings = [f"{obj.name}: possible look-alike: {d}" for d in doubts]
+        reasoning.warnings.extend(warnings)
+        facts = {**self._kb_facts(match), "warnings": warnings, "lookalike_warning": bool(warnings)}
+        return ReasonedObject(obj.name, obj.detection, entry.properties, SOURCE_KB, entry.provenance.value,
+                              entry.evidence, kb_status=STATUS_TRUSTED, kb=facts)
+
+    def _confirm(self, lab: Lab, obj: NamedObject, match: Match, i: int, n: int, reasoning: Reasoning,
+                 signature: dict) -> ReasonedObject:
+        """Check a hit with the robot before using it; a disagreeing check is a look-alike, decided afresh."""
+        timings = reasoning.timings
+        entry, dim = match.entry, ObjectName.parse(obj.name).dimension
         action = ProbeAction.for_dimension(dim)
-        # The name decides the action and what the target is called; the place comes from perception.
         target = replace(obj.detection.probe_target(), label=obj.name, dimension=dim)
+        self.progress(f"checking {obj.name} against {entry.label}", i, n)
+        t0 = time.perf_counter()
+        probe_before, decide_before = timings["probe"], timings["decide"]
         record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
+        check_s = timings["probe"] - probe_before + timings["decide"] - decide_before
+        self._refuse_impossible(decision, obj.name, dim)
+        t = time.perf_counter()
+        files = save_probe(record, self.out_dir / "checks" / obj.name) if self.out_dir is not None else None
+        timings["save"] += time.perf_counter() - t
+        measured = fingerprint(decision.property.value, decision.method or self.prober.name, action.value,
+                               decision.evidence)
+        stored_print = entry.signature.get("fingerprint")
+        check = {"action": action.value, "probes": len(failed) + 1, "seconds": round(check_s, 3),
+                 "checked_variant": entry.variant,
+                 "stored_properties": sorted(p.value for p in entry.properties),
+                 "measured_property": decision.property.value,
+                 "fingerprint_similarity": fingerprint_similarity(measured, stored_print),
+                 "summary": decision.evidence.get("summary") if isinstance(decision.evidence, dict) else None}
+        if files is not None:
+            check.update(images=files.to_dict()["images"], sensing=str(files.sensing))
+        facts = self._kb_facts(match)
+        t = time.perf_counter()
+        if entry.properties == frozenset({decision.property}):
+            stored = self.kb.confirm(obj.name, entry.variant, {**check, "object": obj.name},
+                                     signature={**signature, "fingerprint": measured})
+            timings["kb"] += time.perf_counter() - t
+            self.progress(f"{obj.name}: confirmed {entry.label} ({decision.property.word})", i + 1, n)
+            check["agreed"] = True
+            return ReasonedObject(obj.name, obj.detection, stored.properties, SOURCE_KB, stored.provenance.value,
+                                  stored.evidence, probe=files, decision=decision, kb_status=STATUS_CONFIRMED,
+                                  kb={**facts, "check": check, "warnings": [], "lookalike_warning": False})
+        evidence = self._evidence(decision, action, failed, files)
+        stored, new = self.kb.learn(Entry(obj.name, {decision.property}, Provenance.PROBED, evidence,
+                                          signature={**signature, "fingerprint": measured}))
+        timings["kb"] += time.perf_counter() - t
+        check["agreed"] = False
+        stored_words = ", ".join(sorted(p.value for p in entry.properties))
+        outcome = (f"stored as the new variant {stored.label}" if new
+                   else f"it is the known variant {stored.label}")
+        warning = (f"{obj.name}: look-alike: it looks like {entry.label} ({stored_words}), but the robot's check "
+                   f"({action.value}) found {decision.property.value}; decided afresh and {outcome}")
+        reasoning.warnings.append(warning)
+        self.progress(f"{obj.name}: look-alike, {decision.property.word}", i + 1, n)
+        return ReasonedObject(obj.name, obj.detection, stored.properties, SOURCE_PROBED, stored.provenance.value,
+                              stored.evidence, files, decision, kb_status=STATUS_CONTRADICTED,
+                              kb={**facts, "check": check, "stored_as": stored.variant, "new_variant": new,
+                                  "warnings": [warning], "lookalike_warning": True})
+
+    def _refuse_impossible(self, decision: ProbeDecision, name: str, dim) -> None:
+        allowed = possible_properties(dim)
         if decision.property not in allowed:
             raise ProbeplanError(
-                f"prober {self.prober.name!r} decided {decision.property.value} for {obj.name}, which a "
+                f"prober {self.prober.name!r} decided {decision.property.value} for {name}, which a "
                 f"{dim.value} object cannot have (expected one of {', '.join(p.value for p in allowed)})")
 
-        t = time.perf_counter()
-        files = save_probe(record, self.out_dir / "probes" / obj.name) if self.out_dir is not None else None
-        timings["save"] += time.perf_counter() - t
+    def _evidence(self, decision: ProbeDecision, action: ProbeAction, failed: list[dict],
+                  files: ProbeFiles | None) -> dict:
         evidence = {"method": decision.method or self.prober.name, "action": action.value,
                     "prober": decision.evidence, "attempts": len(failed) + 1}
         if failed:
@@ -216,13 +350,33 @@ class PropertyReasoner:
         if files is not None:
             evidence.update(images=files.to_dict()["images"], sensing=str(files.sensing),
                             sensing_summary=files.sensing_summary)
+        return evidence
+
+    def _probe_and_learn(self, lab: Lab, obj: NamedObject, i: int, n: int, reasoning: Reasoning,
+                         signature: dict) -> ReasonedObject:
+        timings = reasoning.timings
+        dim = ObjectName.parse(obj.name).dimension
+        action = ProbeAction.for_dimension(dim)
+        # The name decides the action and what the target is called; the place comes from perception.
+        target = replace(obj.detection.probe_target(), label=obj.name, dimension=dim)
+        record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
+        self._refuse_impossible(decision, obj.name, dim)
 
         t = time.perf_counter()
-        stored = self.kb.put(Entry(obj.name, {decision.property}, Provenance.PROBED, evidence))
+        files = save_probe(record, self.out_dir / "probes" / obj.name) if self.out_dir is not None else None
+        timings["save"] += time.perf_counter() - t
+        evidence = self._evidence(decision, action, failed, files)
+        measured = fingerprint(decision.property.value, decision.method or self.prober.name, action.value,
+                               decision.evidence)
+        t = time.perf_counter()
+        stored, new = self.kb.learn(Entry(obj.name, {decision.property}, Provenance.PROBED, evidence,
+                                          signature={**signature, "fingerprint": measured}))
         timings["kb"] += time.perf_counter() - t
         self.progress(f"{obj.name}: {decision.property.word}", i + 1, n)
         return ReasonedObject(obj.name, obj.detection, stored.properties, SOURCE_PROBED, stored.provenance.value,
-                              stored.evidence, files, decision)
+                              stored.evidence, files, decision, kb_status=STATUS_PROBED,
+                              kb={"variant": stored.variant, "new_variant": new, "warnings": [],
+                                  "lookalike_warning": False})
 
     def _probe_until_decided(self, lab: Lab, target, action: ProbeAction, name: str, i: int, n: int,
                              timings: dict[str, float]) -> tuple[ProbeRecord, ProbeDecision, list[dict]]:

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from ..instance.describe import INIT_HEADER
-from ..model import CONSTRAINTS, PROPERTY_MEANINGS, Property
+from ..model import CONSTRAINTS, PROPERTY_MEANINGS, ObjectName, Property
 from ..result import RunResult
 from .blocks import Block, Bullets, Code, Columns, Details, Figure, Figures, Heading, Nav, Para, Table
 
@@ -110,6 +110,7 @@ def _summary(run: RunResult) -> list[Block]:
              f"{run.known} already in the knowledge base. Instruction: “{scene.instruction}” "
              f"Total time {run.timings.get('total', 0):.1f} s; {run.llm_calls} language-model call"
              f"{'s' if run.llm_calls != 1 else ''}."),
+        *_kb_summary(run),
         Para("How this run worked: two cameras looked at the table; every object was found and named "
              "color_dimension_shape; objects already in the knowledge base K kept their known property, and each "
              "unseen one was handed to the robot, which bent, folded or pushed it (by its dimension) and watched "
@@ -128,6 +129,57 @@ def _summary(run: RunResult) -> list[Block]:
     blocks += [Nav(_SECTIONS), Table(["stage", "choice", "what it means"], rows)]
     if run.warnings:
         blocks += [Heading(3, "Warnings"), Bullets(run.warnings)]
+    return blocks
+
+
+_KB_POLICY_WORDS = {
+    "trust": "a name found in K was used as stored, as in the paper's Alg. 1 (doubts are warned about, not checked)",
+    "confirm": "a name found in K was checked by the robot before it was used",
+    "probe": "K was not used for deciding; every object was probed and K only filled",
+}
+
+
+def _kb_summary(run: RunResult) -> list[Block]:
+    counts = run.kb_counts
+    if not counts:
+        return []
+    checks = run.kb_checks or {}
+    policy = run.kb_policy
+    text = (f"Knowledge base policy `{policy}`: {_KB_POLICY_WORDS.get(policy, '')}. {counts['trusted']} trusted, "
+            f"{counts['confirmed']} confirmed by a check, {counts['contradicted']} contradicted (a look-alike found "
+            f"and decided afresh), {counts['probed']} probed.")
+    if checks.get("checks"):
+        text += (f" The {checks['checks']} check(s) cost {checks['probes']} probe(s) and {checks['seconds']:.2f} s "
+                 "of acting and deciding.")
+    return [Para(text, "bad" if counts["contradicted"] else "")]
+
+
+def _checks(run: RunResult) -> list[Block]:
+    """Each check of a knowledge-base hit, with what it compared and the images it took."""
+    checked = [o for o in run.objects if (o.get("kb") or {}).get("check")]
+    if not checked:
+        return []
+    blocks: list[Block] = [
+        Heading(3, "Checks against the knowledge base"),
+        Para("Under the confirm policy the robot acted on every object whose name K knew before using K's answer. "
+             "A check that agrees uses the entry; one that disagrees has found a look-alike, whose property the "
+             "check itself decides, and which is stored as a variant of the name.")]
+    for o in checked:
+        kb, c = o["kb"], o["kb"]["check"]
+        verdict = "agreed" if c.get("agreed") else "disagreed: look-alike"
+        sim = c.get("fingerprint_similarity")
+        line = (f"checked against {ObjectName.parse(o['name']).base}#{c.get('checked_variant')} ({_words(c.get('stored_properties') or [])}) with a {c.get('action')}: "
+                f"measured {_words([c.get('measured_property')])}, {verdict}; {c.get('probes')} probe(s), "
+                f"{c.get('seconds', 0):.2f} s" + (f"; fingerprint similarity {sim:.2f}" if sim is not None else ""))
+        blocks += [Heading(4, f"{o['name']}: {verdict}"), Para(line, "ok" if c.get("agreed") else "bad")]
+        if c.get("summary"):
+            blocks.append(Para(f"In short: {c['summary']}"))
+        images = c.get("images") or {}
+        if images:
+            blocks += [_probe_figures(images, "side"),
+                       Details("the same check from the top camera", [_probe_figures(images, "top")])]
+        for w in kb.get("warnings") or []:
+            blocks.append(Para(w, "bad"))
     return blocks
 
 
@@ -162,6 +214,15 @@ def _scene(run: RunResult) -> list[Block]:
 
 
 def _source_words(o: dict) -> str:
+    status, kb = o.get("kb_status"), o.get("kb") or {}
+    variant = f"#{kb['variant']}" if kb.get("variant") else ""
+    if status == "contradicted":
+        return f"look-alike of K's {variant}: decided afresh by the check, stored as #{kb.get('stored_as')}"
+    if status == "confirmed":
+        return f"knowledge base {variant} ({o['provenance']}), confirmed by a check"
+    if status == "trusted":
+        return (f"knowledge base {variant} ({o['provenance']}), trusted"
+                + (" — possible look-alike" if kb.get("lookalike_warning") else ""))
     if o["source"] == "probed":
         return "probed in this run"
     return f"knowledge base ({o['provenance']})"
@@ -253,7 +314,7 @@ def _probe_figures(images: dict, view: str) -> Figures:
 
 def _probes(run: RunResult) -> list[Block]:
     blocks: list[Block] = [Heading(2, "3. Probes", "probes")]
-    probed = [o for o in run.objects if o["source"] == "probed"]
+    probed = [o for o in run.objects if o["source"] == "probed" and o.get("kb_status") != "contradicted"]
     known = [o for o in run.objects if o["source"] == "kb"]
     if not probed:
         blocks.append(Para("Nothing was probed: every object was already in the knowledge base."))
@@ -270,6 +331,7 @@ def _probes(run: RunResult) -> list[Block]:
         blocks += _evidence_blocks(ev)
         if ev.get("sensing"):
             blocks.append(Para(f"The robot's sensing over time (CSV, one row per sample): `{_rel(ev['sensing'], run)}`"))
+    blocks += _checks(run)
     if known:
         blocks += [Heading(3, "Known objects"),
                    Para("These came from the knowledge base with no action. When an earlier run probed them, its "

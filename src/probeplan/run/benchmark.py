@@ -39,7 +39,7 @@ def _one(args: list[str], out: Path) -> tuple[float, dict]:
     return wall, json.loads(proc.stdout)
 
 
-def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0) -> dict:
+def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0, kb_policy: str = "confirm") -> dict:
     out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     walls: dict[str, list[float]] = {"empty": [], "known": []}
@@ -49,15 +49,15 @@ def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0)
         kb = out / f"kb_{i}.sqlite"
         for suffix in ("", "-wal", "-shm"):
             Path(f"{kb}{suffix}").unlink(missing_ok=True)
-        base = ["run", "--instance", str(instance), "--seed", str(seed), "--kb", str(kb)]
+        base = ["run", "--instance", str(instance), "--seed", str(seed), "--kb", str(kb), "--kb-policy", kb_policy]
         for kind in ("empty", "known"):
             wall, data = _one(base, out / f"{kind}_{i}")
             walls[kind].append(wall)
             stages[kind].append(data["timings"])
-            sources[kind].append(",".join(sorted({o["source"] for o in data["objects"]})))
-    result = {"instance": instance, "seed": seed, "repeats": repeats,
+            sources[kind].append(",".join(sorted({o.get("kb_status", o["source"]) for o in data["objects"]})))
+    result = {"instance": instance, "seed": seed, "repeats": repeats, "kb_policy": kb_policy,
               "command": f"probeplan bench run --instance {instance} --repeats {repeats}"
-                         + (f" --seed {seed}" if seed else "") + f" --out {out}",
+                         + (f" --seed {seed}" if seed else "") + f" --kb-policy {kb_policy} --out {out}",
               "machine": {"python": platform.python_version(), "cpus": os.cpu_count(),
                           "platform": platform.platform()},
               "runs": {}}
@@ -77,7 +77,8 @@ def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0)
 
 
 def show(d: dict) -> None:
-    print(f"probeplan run --instance {d['instance']}: {d['repeats']} cold run(s) of each kind")
+    print(f"probeplan run --instance {d['instance']} --kb-policy {d.get('kb_policy', 'confirm')}: "
+          f"{d['repeats']} cold run(s) of each kind")
     for kind, r in d["runs"].items():
         mark = "met" if r["met"] else "NOT met"
         print(f"  K {kind:<5}: median {r['median_s']:.1f} s, max {r['max_s']:.1f} s (target ≤ {r['target_s']:.0f} s: "

@@ -37,6 +37,13 @@ class RunOptions:
     detector: str = "classical"          # perception's detector: classical segmentation, or grounding-dino
     detector_weights: Path | None = None # local Grounding DINO weights ($PROBEPLAN_GDINO when None)
     vit_weights: Path | None = None      # local ViT weights for --probing image+name ($PROBEPLAN_VIT when None)
+    kb_policy: str | None = None         # trust, confirm or probe; None: $PROBEPLAN_KB_POLICY, else confirm
+
+    def policy(self):
+        """The knowledge-base policy in force (``--kb-policy``, else ``$PROBEPLAN_KB_POLICY``, else confirm)."""
+        from ..knowledge import resolve_policy
+
+        return resolve_policy(self.kb_policy)
 
     def model_stages(self) -> list[str]:
         """The stage flags that ask for a language model, as the user would type them."""
@@ -80,6 +87,7 @@ class RunOptions:
         except ProbeplanError as e:
             raise ProbeplanError(f"--timeout {self.timeout}: {e}") from None
         check_output_dir(self.out)
+        self.policy()
         spec = parse_llm_spec(self.llm)
         needs = self.model_stages()
         if needs and spec.is_offline:
@@ -88,4 +96,4 @@ class RunOptions:
 
     def stages(self) -> dict:
         return {"naming": self.naming, "probing": self.probing, "domain": self.domain, "planner": self.planner,
-                "llm": self.llm}
+                "llm": self.llm, "kb_policy": self.policy().value}

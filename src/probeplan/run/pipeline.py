@@ -79,7 +79,8 @@ def run(options: RunOptions, progress: Progress | None = None,
                     lab.setup(scene, seed=options.seed)
                     timings["setup"] = time.perf_counter() - t
                 with progress.stage("finding, naming and learning the objects", bar=True):
-                    reasoner = PropertyReasoner(kb, namer, make_prober, out, progress.objects, detector=detector)
+                    reasoner = PropertyReasoner(kb, namer, make_prober, out, progress.objects, detector=detector,
+                                                policy=options.policy())
                     reasoning = reasoner.run(lab)
             finally:
                 lab.close()
@@ -156,6 +157,9 @@ def _result(options: RunOptions, scene: LabScene, scene_source: str, kb_path: st
         objects=[o.to_dict() for o in reasoning.objects],
         probed=sum(o.source == "probed" for o in reasoning.objects),
         known=sum(o.source == "kb" for o in reasoning.objects),
+        kb_policy=reasoning.kb_policy,
+        kb_counts=reasoning.kb_counts(),
+        kb_checks=reasoning.check_cost(),
         naming=reasoning.naming,
         detections=[o.to_dict() for o in reasoning.perception.objects],
         constraints=list(outcome.compiled.domain.constraints),
