@@ -155,6 +155,7 @@ def test_the_sequence_under_confirm_gets_every_property_right_and_keeps_the_vari
                         "lookalike_C": "contradicted"}
     assert data["kb_counts"] == {"trusted": 0, "confirmed": 1, "contradicted": 3, "probed": 0}
     assert data["kb_checks"]["checks"] == 4 and data["kb_checks"]["probes"] >= 4 and data["kb_checks"]["seconds"] > 0
+    assert data["kb_checks"]["robot_s"] > 4 * 1.0              # each check is seconds of robot motion
     lookalike_warnings = [w for w in data["warnings"] if ": look-alike:" in w]
     assert len(lookalike_warnings) == 3
     # each check is in the report, with its images
@@ -194,7 +195,8 @@ def test_the_sequence_under_trust_flags_the_wrong_twins(seq, cli, monkeypatch):
     data = run(cli, "--scene", str(d / "second.yaml"), "--seed", "1", "--kb", str(kb), "--out", str(d / "trust"))
     assert data["kb_policy"] == "trust" and data["stages"]["kb_policy"] == "trust"
     assert data["kb_counts"] == {"trusted": 4, "confirmed": 0, "contradicted": 0, "probed": 0}
-    assert data["kb_checks"] == {"checks": 0, "probes": 0, "seconds": 0.0} and data["timings"]["probe"] == 0
+    assert data["kb_checks"] == {"checks": 0, "probes": 0, "seconds": 0.0, "robot_s": 0.0}
+    assert data["timings"]["probe"] == 0
     specs = truth_by_object(data)
     by_spec = {specs[o["name"]]: o for o in data["objects"]}
     # the paper's Alg. 1: the name decides, so the look-alikes get the foam's and the cloth's property
@@ -291,3 +293,16 @@ def test_bench_kb_scores_a_sequence_file_per_policy(tmp_path, cli):
     assert s["trust"]["wrong_silent"] == 1           # alone under its name, nothing can flag it by sight
     assert s["trust, K of confirm"]["wrong_silent"] == 0      # once K knows the variants, trust warns
     assert d["targets_met"] and (tmp_path / "b" / "report.md").read_text().startswith("# bench kb: sequence `tiny`")
+
+
+def test_bench_run_times_the_known_k_run_under_each_policy(tmp_path, cli):
+    code, out, err = cli("bench", "run", "--instance", "15", "--repeats", "1", "--kb-policy", "confirm,trust",
+                         "--out", str(tmp_path / "b"), "--json")
+    assert code in (0, 1), err                       # 1: a target missed on a loaded machine; the figures are there
+    d = json.loads(out)
+    assert list(d["runs"]) == ["empty", "known", "known (trust)"] and d["kb_policies"] == ["confirm", "trust"]
+    assert d["runs"]["empty"]["sources"] == ["probed"]
+    assert d["runs"]["known"]["sources"] == ["confirmed"] and d["runs"]["known"]["kb_policy"] == "confirm"
+    assert d["runs"]["known (trust)"]["sources"] == ["trusted"]
+    assert d["runs"]["known"]["stages_median_s"]["probe"] > 0 == d["runs"]["known (trust)"]["stages_median_s"]["probe"]
+    assert "--kb-policy confirm,trust" in d["command"]

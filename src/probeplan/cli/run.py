@@ -47,7 +47,7 @@ def _show(d: dict) -> None:
         c, k = d["kb_counts"], d["kb_checks"]
         print(f"knowledge base (policy {d['kb_policy']}): {c['trusted']} trusted, {c['confirmed']} confirmed, "
               f"{c['contradicted']} contradicted (look-alike found), {c['probed']} probed; "
-              f"checks cost {k['probes']} probe(s), {k['seconds']:.1f} s")
+              f"checks cost {k['probes']} probe(s), {k['seconds']:.1f} s ({k.get('robot_s', 0):.1f} s of robot motion)")
     print(f"plan ({d['plan_length']} steps, shortest possible {d['optimal_length']}, planner {d['planner']}):")
     for i, step in enumerate(d["plan"], 1):
         print(f"  {i:3d}. {step}")
@@ -110,16 +110,23 @@ def bench_run_cmd(
     instance: Annotated[int, typer.Option("--instance", metavar="N", min=1, max=38, help="Paper instance to run.")] = 15,
     repeats: Annotated[int, typer.Option("--repeats", "-r", metavar="N", min=1, help="Timed runs of each kind.")] = 3,
     seed: SeedOption = 0,
-    kb_policy: KbPolicyOption = None,
+    kb_policy: Annotated[Optional[str], typer.Option(
+        "--kb-policy", metavar="LIST", show_default=False,
+        help="Policies of the known-K runs, comma-separated; the first decides the target and is used for the "
+             "empty run (default: $PROBEPLAN_KB_POLICY, else confirm, with trust beside it).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the figures as JSON on stdout.")] = False,
 ) -> None:
     """Wall time of `probeplan run` with an empty knowledge base and with every object known."""
-    from ..knowledge import resolve_policy
+    from ..knowledge import KbPolicy, resolve_policy
     from ..run.benchmark import bench_run, show
 
     from .common import emit
 
-    data = bench_run(out, instance=instance, repeats=repeats, seed=seed, kb_policy=resolve_policy(kb_policy).value)
+    if kb_policy:
+        policies = tuple(KbPolicy.parse(p).value for p in kb_policy.split(",") if p.strip())
+    else:
+        policies = tuple(dict.fromkeys((resolve_policy().value, "trust")))
+    data = bench_run(out, instance=instance, repeats=repeats, seed=seed, kb_policies=policies)
     emit(data, as_json, show)
     if not data["targets_met"]:
         raise typer.Exit(1)

@@ -139,10 +139,12 @@ class Reasoning:
         return {s: sum(o.kb_status == s for o in self.objects) for s in STATUSES}
 
     def check_cost(self) -> dict:
-        """What the checks of K hits cost: how many, how many probes, how many seconds of probing and deciding."""
+        """What the checks of K hits cost: how many, how many probes, the seconds of probing and deciding here,
+        and the seconds the robot spent acting (simulated time: what the checks would take on a real robot)."""
         checks = [o.kb["check"] for o in self.objects if o.kb.get("check")]
         return {"checks": len(checks), "probes": sum(c["probes"] for c in checks),
-                "seconds": round(sum(c["seconds"] for c in checks), 3)}
+                "seconds": round(sum(c["seconds"] for c in checks), 3),
+                "robot_s": round(sum(c.get("robot_s", 0.0) for c in checks), 3)}
 
 
 def object_signature(detection: DetectedObject) -> dict:
@@ -299,6 +301,7 @@ class PropertyReasoner:
                                decision.evidence)
         stored_print = entry.signature.get("fingerprint")
         check = {"action": action.value, "probes": len(failed) + 1, "seconds": round(check_s, 3),
+                 "robot_s": round(float(record.sim_time_s), 3),
                  "checked_variant": entry.variant,
                  "stored_properties": sorted(p.value for p in entry.properties),
                  "measured_property": decision.property.value,
@@ -308,7 +311,7 @@ class PropertyReasoner:
             check.update(images=files.to_dict()["images"], sensing=str(files.sensing))
         facts = self._kb_facts(match)
         t = time.perf_counter()
-        if entry.properties == frozenset({decision.property}):
+        if decision.property in entry.properties:       # the check measured what the entry says
             stored = self.kb.confirm(obj.name, entry.variant, {**check, "object": obj.name},
                                      signature={**signature, "fingerprint": measured})
             timings["kb"] += time.perf_counter() - t
