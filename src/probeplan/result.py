@@ -97,9 +97,6 @@ class RunResult:
     objects: list[JSON]                       # per object: name, properties, source ("probed" / "kb"), evidence …
     probed: int
     known: int
-    kb_policy: str                            # trust, confirm or probe (docs/knowledge.md)
-    kb_counts: dict[str, int]                 # objects trusted, confirmed, contradicted (look-alike found), probed
-    kb_checks: JSON                           # what the checks of K hits cost: checks, probes, seconds, robot_s
     naming: JSON
     detections: list[JSON]
     constraints: list[int]
@@ -117,6 +114,10 @@ class RunResult:
     files: dict[str, str]
     out: str
     format: str = RUN_FORMAT
+    kb_policy: str = "confirm"                # trust, confirm or probe (docs/knowledge.md)
+    kb_counts: dict[str, int] = field(default_factory=dict)   # objects trusted, confirmed, contradicted, probed
+    kb_checks: JSON = field(default_factory=dict)             # what the checks of K hits cost: checks, probes,
+                                                              # seconds, robot_s
 
     _NESTED = {"scene": SceneInfo, "stages": StageChoices}
 
