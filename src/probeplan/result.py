@@ -42,6 +42,7 @@ class StageChoices:
     domain: str
     planner: str
     llm: str
+    kb_policy: str = "confirm"    # what a knowledge-base hit was worth: trust, confirm or probe
 
 
 @dataclass
@@ -116,6 +117,10 @@ class RunResult:
     failed_stage: str | None = None           # the stage that failed (a language-model stage name, or a step)
     error: str | None = None                  # its one-line error
     format: str = RUN_FORMAT
+    kb_policy: str = "confirm"                # trust, confirm or probe (docs/knowledge.md)
+    kb_counts: dict[str, int] = field(default_factory=dict)   # objects trusted, confirmed, contradicted, probed
+    kb_checks: JSON = field(default_factory=dict)             # what the checks of K hits cost: checks, probes,
+                                                              # seconds, robot_s
 
     _NESTED = {"scene": SceneInfo, "stages": StageChoices}
 

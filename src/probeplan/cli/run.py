@@ -14,7 +14,7 @@ import typer
 from .app import app
 from .bench import bench_app
 from .common import ForceOption
-from .kb import KbOption
+from .kb import KbOption, KbPolicyOption
 from .vision import DetectorOpt, DetectorWeightsOpt, VitWeightsOpt
 
 InstanceOption = Annotated[Optional[int], typer.Option(
@@ -33,12 +33,23 @@ def _show(d: dict) -> None:
     from rich.table import Table
 
     table = Table(show_lines=False)
-    for col in ("object", "property", "source"):
+    for col in ("object", "property", "source", "knowledge base"):
         table.add_column(col)
     for o in d["objects"]:
-        table.add_row(o["name"], ", ".join(o["properties"]), o["source"])
+        kb = o.get("kb") or {}
+        status = o.get("kb_status", "")
+        if kb.get("variant") and status != "probed":
+            status += f" (#{kb['variant']})"
+        if kb.get("lookalike_warning"):
+            status += " look-alike?" if o.get("kb_status") == "trusted" else " look-alike"
+        table.add_row(o["name"], ", ".join(o["properties"]), o["source"], status)
     Console().print(table)
     print(f"objects: {len(d['objects'])} ({d['probed']} probed, {d['known']} from the knowledge base {d['kb']})")
+    if "kb_counts" in d:
+        c, k = d["kb_counts"], d["kb_checks"]
+        print(f"knowledge base (policy {d['kb_policy']}): {c['trusted']} trusted, {c['confirmed']} confirmed, "
+              f"{c['contradicted']} contradicted (look-alike found), {c['probed']} probed; "
+              f"checks cost {k['probes']} probe(s), {k['seconds']:.1f} s ({k.get('robot_s', 0):.1f} s of robot motion)")
     print(f"plan ({d['plan_length']} steps, shortest possible {d['optimal_length']}, planner {d['planner']}):")
     for i, step in enumerate(d["plan"], 1):
         print(f"  {i:3d}. {step}")
@@ -60,6 +71,7 @@ def run_cmd(
     scene: SceneOption = None,
     seed: SeedOption = 0,
     kb: KbOption = None,
+    kb_policy: KbPolicyOption = None,
     naming: Annotated[str, typer.Option("--naming", metavar="offline|llm", help="Who names the objects.")] = "offline",
     probing: Annotated[str, typer.Option(
         "--probing", metavar="measured|image|image+name|robot|robot+tree",
@@ -91,7 +103,7 @@ def run_cmd(
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
                          detector=detector, detector_weights=detector_weights, vit_weights=vit_weights,
-                         probe_frames=frames, force=force)
+                         probe_frames=frames, force=force, kb_policy=kb_policy)
     result = run(options, Progress() if quiet else RichProgress(console))
     if result.status == "failed":
         _fail(result.to_dict(), as_json)
@@ -124,14 +136,23 @@ def bench_run_cmd(
     instance: Annotated[int, typer.Option("--instance", metavar="N", min=1, max=38, help="Paper instance to run.")] = 15,
     repeats: Annotated[int, typer.Option("--repeats", "-r", metavar="N", min=1, help="Timed runs of each kind.")] = 3,
     seed: SeedOption = 0,
+    kb_policy: Annotated[Optional[str], typer.Option(
+        "--kb-policy", metavar="LIST", show_default=False,
+        help="Policies of the known-K runs, comma-separated; the first decides the target and is used for the "
+             "empty run (default: $PROBEPLAN_KB_POLICY, else confirm, with trust beside it).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the figures as JSON on stdout.")] = False,
 ) -> None:
     """Wall time of `probeplan run` with an empty knowledge base and with every object known."""
+    from ..knowledge import KbPolicy, resolve_policy
     from ..run.benchmark import bench_run, show
 
     from .common import emit
 
-    data = bench_run(out, instance=instance, repeats=repeats, seed=seed)
+    if kb_policy:
+        policies = tuple(KbPolicy.parse(p).value for p in kb_policy.split(",") if p.strip())
+    else:
+        policies = tuple(dict.fromkeys((resolve_policy().value, "trust")))
+    data = bench_run(out, instance=instance, repeats=repeats, seed=seed, kb_policies=policies)
     emit(data, as_json, show)
     if not data["targets_met"]:
         raise typer.Exit(1)

@@ -49,6 +49,13 @@ class RunOptions:
         if kind in ("record", "replay") and rest:
             kept.append(Path(rest.partition("=")[0]))
         return kept
+    kb_policy: str | None = None         # trust, confirm or probe; None: $PROBEPLAN_KB_POLICY, else confirm
+
+    def policy(self):
+        """The knowledge-base policy in force (``--kb-policy``, else ``$PROBEPLAN_KB_POLICY``, else confirm)."""
+        from ..knowledge import resolve_policy
+
+        return resolve_policy(self.kb_policy)
 
     def model_stages(self) -> list[str]:
         """The stage flags that ask for a language model, as the user would type them."""
@@ -92,6 +99,7 @@ class RunOptions:
         except ProbeplanError as e:
             raise ProbeplanError(f"--timeout {self.timeout}: {e}") from None
         check_output_dir(self.out)
+        self.policy()
         spec = parse_llm_spec(self.llm)
         needs = self.model_stages()
         if needs and spec.is_offline:
@@ -100,4 +108,4 @@ class RunOptions:
 
     def stages(self) -> dict:
         return {"naming": self.naming, "probing": self.probing, "domain": self.domain, "planner": self.planner,
-                "llm": self.llm}
+                "llm": self.llm, "kb_policy": self.policy().value}

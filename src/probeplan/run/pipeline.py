@@ -112,7 +112,7 @@ def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[
                     # a model's probing decision is checked against the measured one from the same probe
                     check = partial(probers.create, "measured") if options.probing != "measured" else None
                     reasoner = PropertyReasoner(kb, namer, make_prober, out, progress.objects, detector=detector,
-                                                cross_check=check)
+                                                cross_check=check, policy=options.policy())
                     reasoning = reasoner.run(lab)
                 physics = [f"physics: {w}" for w in lab.physics_warnings()]
             finally:
@@ -245,6 +245,9 @@ def _result(options: RunOptions, scene: LabScene, scene_source: str, kb_path: st
         objects=[o.to_dict() for o in reasoning.objects],
         probed=sum(o.source == "probed" for o in reasoning.objects),
         known=sum(o.source == "kb" for o in reasoning.objects),
+        kb_policy=reasoning.kb_policy,
+        kb_counts=reasoning.kb_counts(),
+        kb_checks=reasoning.check_cost(),
         naming=reasoning.naming,
         detections=[o.to_dict() for o in reasoning.perception.objects],
         constraints=list(outcome.compiled.domain.constraints),
