@@ -66,7 +66,7 @@ def test_llm_robot_variant_on_paper_and_user_objects(tmp_path):
     assert {r["result"]["action"] for r in run.records} == {"bend"}
     assert run.summary.metrics["by_object"]["10"]["robot"] == 50.0
     report = (tmp_path / "paper" / "report.md").read_text()
-    assert "| 10 | 1 | B | 50.00 | 0.00 | 0.00 | 100.00 | 100.00 |" in report
+    assert "| 10 | 1 | B | 50.00 | 0 | 0.00 | 0.00 | 100.00 | 100.00 |" in report
 
     # a user's directory: two spec files, the truth known for one of them
     objects = tmp_path / "objects"
@@ -85,7 +85,7 @@ def test_llm_robot_variant_on_paper_and_user_objects(tmp_path):
     assert by["cable"]["correct"] is True and by["sheet"]["correct"] is None
     assert by["sheet"]["action"] == "fold" and by["sheet"]["decided"] == "is_plastic"
     report = (tmp_path / "user" / "report.md").read_text()
-    assert "| cable | is_bendable | 1 | 100.00 |" in report and "| sheet | (unknown) | 1 | is_plastic ×1 |" in report
+    assert "| cable | is_bendable | 1 | 0 | 100.00 |" in report and "| sheet | (unknown) | 1 | 0 | is_plastic ×1 |" in report
 
 
 def test_measured_prober_on_a_lookalike_pair(tmp_path):
@@ -100,10 +100,55 @@ def test_measured_prober_on_a_lookalike_pair(tmp_path):
         assert r["evidence"]                                 # the prober says why
     assert {t["target"] for t in run.summary.targets} == {
         "measured ≥ 98 % overall (objects 1–14)", "measured ≥ 98 % on the look-alike experiment (5, A, B, 7, C)",
-        "measured ≥ 98 % on the look-alikes A, B, C"}
+        "measured ≥ 98 % on the look-alikes A, B, C", "measured: no failed trial"}
     # A alone is scored apart from its twin 5
     assert run.summary.metrics["lookalikes_only"]["measured"] == (100.0 if by["A"]["correct"] else 0.0)
     report = (tmp_path / "report.md").read_text()
     assert "### Look-alike objects (Fig. 8)" in report and "| 3D (5, A, B) |" in report
     assert "| look-alikes alone (A, B, C) |" in report
     assert (tmp_path / "probing" / "fig8b_lookalikes.png").exists()
+
+
+FEATHERWEIGHT = """\
+geometry: {shape: cylinder, radius: 0.03, height: 0.05}
+appearance: {rgba: [1, 1, 1, 1]}
+material: {young_modulus: 1.0e+12, mass: 1.0e-7}
+"""
+
+
+def test_a_failed_trial_is_a_miss_that_stays_in_the_tables_with_its_spec_file_and_error(tmp_path):
+    objects = tmp_path / "objects"
+    objects.mkdir()
+    shutil.copy(library_dir() / "paper_02.yaml", objects / "block.yaml")
+    (objects / "featherweight.yaml").write_text(FEATHERWEIGHT)        # a spec this lab cannot probe
+    (objects / "broken.yaml").write_text("geometry: {shape: cylinder}\n")  # not even a valid spec
+    (objects / "truth.yaml").write_text("block: is_rigid\nfeatherweight: is_compressible\nbroken: is_rigid\n")
+    opts = SweepOptions(trials=2, objects_dir=str(objects.resolve()), methods=("measured",))
+    res = run_sweep(["probing"], opts, tmp_path / "out", workers=2, progress=False)
+    run = res.runs[0]
+    assert not run.failed                                    # every trial ran; the failed probes are results
+    by = {(r["case"], r["index"]): r["result"] for r in run.records}
+    for case in ("featherweight", "broken"):
+        for i in (0, 1):
+            r = by[(case, i)]
+            assert r["failed"] is True and r["correct"] is False and r["decided"] is None and r["error"]
+            assert r["spec_file"] == str((objects / f"{case}.yaml").resolve())
+    assert by[("block", 0)]["failed"] is False and by[("block", 0)]["correct"] is True
+    m = run.summary.metrics
+    assert m["failed_trials"] == {"measured": 4}
+    assert m["overall"]["measured"]["accuracy"] == round(100 * 2 / 6, 2)        # the misses count
+    assert m["by_class"]["is_compressible"]["measured"] == {"accuracy": 0.0, "trials": 2, "failed": 2}
+    assert m["by_class"]["is_rigid"]["measured"] == {"accuracy": 50.0, "trials": 4, "failed": 2}
+    targets = {t["target"]: t for t in run.summary.targets}
+    assert targets["measured: no failed trial"] == {"target": "measured: no failed trial",
+                                                    "measured": "4 of 6 failed", "met": False}
+    assert targets["measured ≥ 98 % in every property class"]["met"] is False
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "| featherweight | is_compressible | 2 | 2 | 0.00 |" in report      # still in the table
+    assert "### Failed trials (4)" in report
+    failed_rows = [line for line in report.splitlines() if str(objects / "featherweight.yaml") in line]
+    assert len(failed_rows) == 2                                            # one per trial, not deduplicated
+    assert "Run the same command again" not in report
+    # the failures are deterministic results: running the command again reruns nothing
+    again = run_sweep(["probing"], opts, tmp_path / "out", workers=2, progress=False)
+    assert (again.runs[0].ran, again.runs[0].reused) == (0, 6)

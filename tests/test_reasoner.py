@@ -216,19 +216,29 @@ def test_a_failed_probe_is_tried_again_and_the_attempts_are_evidence(duplicate_s
         assert first["attempts"] == 1 and "failed_attempts" not in first
 
 
-def test_the_reasoner_gives_up_after_two_retries(duplicate_scene, tmp_path):
+def test_after_two_retries_the_object_is_unknown_planned_as_plastic_and_not_learned(duplicate_scene, tmp_path):
     lab = FlakyLab(duplicate_scene, "black_1D_line", [ProbeFailed(UNSTABLE)] * 2)
     prober = RefusingProber(ANSWERS, "black_1D_line", 5)
     with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
-        with pytest.raises(ProbeplanError, match=r"probing black_1D_line failed 3 time\(s\); last: .*probe it again"):
-            PropertyReasoner(kb, namers.create("offline"), prober).run(lab)
+        result = PropertyReasoner(kb, namers.create("offline"), prober).run(lab)
         assert [label for label, _ in lab.probes].count("black_1D_line") == 3      # the first try and two more
         assert kb.get("black_1D_line") is None                                     # nothing learned
+        assert kb.get("white_3D_cuboid") is not None                               # the others were
+    cable = {o.name: o for o in result.objects}["black_1D_line"]
+    assert cable.source == "unknown" and cable.properties == {Property.PLASTIC}
+    assert cable.evidence["attempts"] == 3 and cable.evidence["assumed"] == "is_plastic"
+    assert [f["stage"] for f in cable.evidence["failed_attempts"]] == ["lab", "lab", "prober"]
+    assert "probe it again" in cable.evidence["failed_attempts"][-1]["error"]
+    assert any("black_1D_line" in w and "unknown" in w for w in result.warnings)
     # with no retries allowed, the first failure is the end
     lab = FlakyLab(duplicate_scene, "black_1D_line", [ProbeFailed(UNSTABLE)])
     with KnowledgeBase(tmp_path / "kb2.sqlite") as kb:
-        with pytest.raises(ProbeplanError, match=r"failed 1 time\(s\); last: simulation of black_1D_line"):
-            PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), retries=0).run(lab)
+        result = PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), retries=0).run(lab)
+        assert kb.get("black_1D_line") is None
+    cable = {o.name: o for o in result.objects}["black_1D_line"]
+    assert cable.source == "unknown" and cable.evidence["failed_attempts"] == [
+        {"attempt": 1, "stage": "lab", "error": UNSTABLE}]
+    assert [label for label, _ in lab.probes].count("black_1D_line") == 1
 
 
 def test_an_error_another_attempt_cannot_fix_is_not_retried(duplicate_scene, tmp_path):

@@ -93,7 +93,7 @@ class RunResult:
     scene: SceneInfo
     stages: StageChoices
     kb: str                                   # the knowledge base's path
-    objects: list[JSON]                       # per object: name, properties, source ("probed" / "kb"), evidence …
+    objects: list[JSON]                       # per object: name, properties, source (probed / kb / unknown), evidence …
     probed: int
     known: int
     naming: JSON
@@ -112,6 +112,8 @@ class RunResult:
     warnings: list[str]
     files: dict[str, str]
     out: str
+    #: names of the objects that could not be probed (source "unknown"; planned as plastic, not stored in K)
+    unknown: list[str] = field(default_factory=list)
     format: str = RUN_FORMAT
 
     _NESTED = {"scene": SceneInfo, "stages": StageChoices}

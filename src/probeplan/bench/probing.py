@@ -13,6 +13,12 @@ the paper ran on them: robot, robot+tree, and our measured), whose experiment
 ``--objects DIR`` probes the user's spec files instead, scored against
 ``DIR/truth.yaml`` when it exists (``name: is_plastic`` lines, or
 ``name: {property: is_plastic}``) and otherwise reported as decided.
+
+A trial whose probe fails (the lab refuses the spec or cannot carry the probe
+out, perception finds nothing, the prober refuses the record) is a *failed
+trial*: it stays in the tables and counts as a miss, its object shows its count
+of failed trials, and the report lists every one with its spec file and error.
+The benchmark does not retry: each trial is one probe.
 """
 
 from __future__ import annotations
@@ -109,25 +115,41 @@ class ProbingBenchmark(Benchmark):
         return o.spec, o.name, ground_truth()[o.spec]
 
     def run_trial(self, trial: Trial, opts: SweepOptions) -> dict:
+        import time
+        import traceback
+
         from . import stages
 
         spec, name, truth = self._object(trial, opts)
-        probe = stages.probe_object(spec, trial.scene_seed, name=name)
+        spec_file = stages.spec_file(spec)
+        base = {"object": trial.case, "spec": Path(spec).stem, "spec_file": spec_file,
+                "truth": truth.value if truth else None, "scene_seed": trial.scene_seed}
+        stage, start = "lab", time.perf_counter()
         try:
-            decided, evidence = stages.decide_property(trial, probe)
-        except ProbeplanError as e:
-            if not stages.is_no_answer(e):
-                raise
-            decided, evidence = None, {"no_answer": str(e)}   # the model decided nothing usable: wrong
+            probe = stages.probe_object(spec, trial.scene_seed, name=name)
+            stage = "prober"
+            try:
+                decided, evidence = stages.decide_property(trial, probe)
+            except ProbeplanError as e:
+                if not stages.is_no_answer(e):
+                    raise
+                decided, evidence = None, {"no_answer": str(e)}   # the model decided nothing usable: wrong
+        except Exception as e:  # noqa: BLE001 — a probe that fails is a miss of this trial, never a lost trial
+            error = str(e) if isinstance(e, ProbeplanError) else f"{type(e).__name__}: {e}"
+            detail = {} if isinstance(e, ProbeplanError) else {"traceback": traceback.format_exc(limit=6)}
+            return {**base, "name": name, "action": None, "decided": None,
+                    "correct": None if truth is None else False, "failed": True, "stage": stage, "error": error,
+                    "probe_wall_s": round(time.perf_counter() - start, 3), "evidence": detail}
         return {
-            "object": trial.case, "spec": Path(spec).stem, "name": probe.name, "action": probe.action,
-            "truth": truth.value if truth else None, "decided": decided.value if decided else None,
-            "correct": None if truth is None else decided == truth, "scene_seed": trial.scene_seed,
+            **base, "name": probe.name, "action": probe.action,
+            "decided": decided.value if decided else None,
+            "correct": None if truth is None else decided == truth, "failed": False, "stage": "", "error": "",
             "probe_wall_s": round(probe.wall_s, 3), "evidence": evidence,
         }
 
     def csv_fields(self, records: list[dict]) -> list[str]:
-        return ["object", "spec", "name", "action", "truth", "decided", "correct", "scene_seed", "probe_wall_s"]
+        return ["object", "spec", "spec_file", "name", "action", "truth", "decided", "correct", "failed", "stage",
+                "error", "scene_seed", "probe_wall_s"]
 
     # ---- aggregation -----------------------------------------------------------------------------
     @staticmethod
@@ -135,11 +157,37 @@ class ProbingBenchmark(Benchmark):
         rs = [r for r in records if r["method"] == method and r["case"] in cases and r["result"]["correct"] is not None]
         return pct(sum(bool(r["result"]["correct"]) for r in rs), len(rs)), len(rs)
 
+    @staticmethod
+    def _failed(records: list[dict], method: str | None = None, cases=None) -> list[dict]:
+        return [r for r in records if r["result"].get("failed") and (method is None or r["method"] == method)
+                and (cases is None or r["case"] in cases)]
+
+    def _failures(self, s: Summary, records: list[dict], methods: list[str]) -> None:
+        """Every failed trial, one row each (spec file, error), and the target of none."""
+        failed = self._failed(records)
+        s.metrics["failed_trials"] = {m: len(self._failed(records, m)) for m in methods}
+        if failed:
+            rows = [[r["case"], r["result"].get("spec_file") or r["result"]["spec"], r["method"], r["index"],
+                     r["result"]["scene_seed"], r["result"]["stage"], r["result"]["error"]]
+                    for r in sorted(failed, key=lambda r: (index_order(r["case"]), r["method"], r["index"]))]
+            s.tables.append(Table(
+                f"Failed trials ({len(failed)})", ["object", "spec file", "method", "trial", "scene seed", "stage",
+                                                   "error"], rows,
+                note="Each trial whose probe could not be carried out or decided, counted as a miss in the tables "
+                     "above. Seeds are deterministic: the same trial fails the same way when run again, so the fix "
+                     "is in the lab, the spec or the prober."))
+        for m in methods:
+            n = s.metrics["failed_trials"][m]
+            total = sum(r["method"] == m for r in records)
+            s.targets.append({"target": f"{m}: no failed trial", "measured": f"{n} of {total} failed",
+                              "met": n == 0})
+
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         s = Summary(self.name)
         methods = list(self.records_by_method(records, opts))
         if opts.objects_dir:
             self._user_table(s, records, methods, opts)
+            self._failures(s, records, methods)
             return s
         pp = paper("probing")
         cases = sorted({r["case"] for r in records}, key=index_order)
@@ -150,20 +198,24 @@ class ProbingBenchmark(Benchmark):
             o = paper_object(c)
             row: list = [c, ObjectName.parse(o.name).dimension.value[0], _LETTER[truth[o.spec]]]
             row += [self._accuracy(records, m, {c})[0] for m in methods]
+            row += [len(self._failed(records, cases={c}))]
             row += [pp["objects"].get(c, {}).get(m) for m in pp["methods"]]
             rows.append(row)
         overall = {m: self._accuracy(records, m, set(main)) for m in methods}
-        rows.append(["overall", "", ""] + [overall[m][0] for m in methods] + [pp["overall"][m] for m in pp["methods"]])
+        rows.append(["overall", "", ""] + [overall[m][0] for m in methods]
+                    + [len(self._failed(records, cases=set(main)))] + [pp["overall"][m] for m in pp["methods"]])
         if main:
             s.tables.append(Table(
                 "Probing accuracy per object (Table 1c)",
-                ["object", "dim", "property"] + [f"{m} %" for m in methods] + [f"paper: {m} %" for m in pp["methods"]],
+                ["object", "dim", "property"] + [f"{m} %" for m in methods] + ["failed trials"]
+                + [f"paper: {m} %" for m in pp["methods"]],
                 rows, note="Accuracy over the trials of each object (R rigid, B bendable, F foldable, C compressible, "
-                           "P plastic). `measured` is our offline method; the paper has no offline column. "
-                           "Overall: ours over the objects run, the paper's over objects 1–14."))
+                           "P plastic); a failed trial counts as a miss. `measured` is our offline method; the paper "
+                           "has no offline column. Overall: ours over the objects run, the paper's over objects 1–14."))
         s.metrics["overall"] = {m: {"accuracy": overall[m][0], "trials": overall[m][1]} for m in methods}
         s.metrics["by_object"] = {c: {m: self._accuracy(records, m, {c})[0] for m in methods} for c in cases}
         self._lookalike_table(s, records, methods, cases)
+        self._failures(s, records, methods)
         s.metrics["headline"] = [f"{m}: {overall[m][0]} % over {overall[m][1]} trials of objects 1–14"
                                  for m in methods if overall[m][1]]
         if "measured" in methods and overall["measured"][1]:
@@ -209,23 +261,47 @@ class ProbingBenchmark(Benchmark):
             row: list = [c, truth[c].value if c in truth else "(unknown)"]
             for m in methods:
                 rs = [r for r in records if r["method"] == m and r["case"] == c]
-                row.append(len(rs))
+                row += [len(rs), len(self._failed(rs))]
                 if c in truth:
                     row.append(self._accuracy(records, m, {c})[0])
                 else:
                     counts: dict[str, int] = {}
                     for r in rs:
-                        d = r["result"]["decided"] or "(no answer)"
+                        d = r["result"]["decided"] or ("(failed)" if r["result"].get("failed") else "(no answer)")
                         counts[d] = counts.get(d, 0) + 1
                     row.append(", ".join(f"{k} ×{v}" for k, v in sorted(counts.items())))
             rows.append(row)
-        cols = ["object", "truth"] + [c for m in methods for c in (f"{m}: trials", m)]
+        cols = ["object", "truth"] + [c for m in methods for c in (f"{m}: trials", f"{m}: failed", m)]
         s.tables.append(Table(f"Your objects ({opts.objects_dir})", cols, rows,
-                              note=f"Accuracy % where {TRUTH_FILE} gives the truth; otherwise what was decided, "
-                                   "with counts."))
+                              note=f"Accuracy % where {TRUTH_FILE} gives the truth (a failed trial counts as a miss); "
+                                   "otherwise what was decided, with counts."))
+        # per property class: the figure a generated set is judged by
+        classes = sorted({p for p in truth.values()}, key=list(Property).index)
+        class_rows, by_class = [], {}
+        for p in classes:
+            ids = {c for c, t in truth.items() if t == p}
+            row = [p.value, len(ids & {r["case"] for r in records})]
+            by_class[p.value] = {}
+            for m in methods:
+                acc, n = self._accuracy(records, m, ids)
+                nf = len(self._failed(records, m, ids))
+                row += [n, nf, acc]
+                by_class[p.value][m] = {"accuracy": acc, "trials": n, "failed": nf}
+            class_rows.append(row)
+        if class_rows:
+            s.tables.append(Table("Accuracy per property class", ["class", "objects"] + [
+                c for m in methods for c in (f"{m}: trials", f"{m}: failed", f"{m} %")], class_rows,
+                note="Over every trial of the objects of each true class; a failed trial counts as a miss."))
+        s.metrics["by_class"] = by_class
         s.metrics["overall"] = {m: {"accuracy": self._accuracy(records, m, set(truth))[0]} for m in methods}
         s.metrics["headline"] = [f"{m}: {v['accuracy']} % on objects with a known truth"
                                  for m, v in s.metrics["overall"].items()]
+        for m in methods:
+            accs = [by_class[p][m]["accuracy"] for p in by_class if by_class[p][m]["trials"]]
+            if accs:
+                worst = min(accs, key=lambda a: -1 if a is None else a)
+                s.target(f"{m} ≥ 98 % in every property class", worst, 98.0,
+                         measured=f"lowest class {worst} %")
 
     def headline_rows(self, summary: Summary) -> list[list]:
         if "by_object" not in summary.metrics:

@@ -81,9 +81,8 @@ def render_report(result: "SweepResult") -> str:
         if run.summary.targets:
             parts.append(markdown_table(targets_table(run.summary.targets)))
         if run.failed:
-            errors = sorted({f["error"] for f in run.failed})
-            parts.append("Failed trials (not counted in the tables above):\n")
-            parts += [f"- {e}" for e in errors[:10]]
+            parts.append(f"Trials that could not be run ({len(run.failed)}; not counted in the tables above):\n")
+            parts += [f"- {f['case']} ({f['method']}, trial {f['index']}): {f['error']}" for f in run.failed]
             parts.append("")
         pngs = [p for p in result.files if p.suffix == ".png" and p.parent.name == b.name]
         for p in pngs:

@@ -96,6 +96,15 @@ def perception_missing() -> str | None:
 
 
 @lru_cache(maxsize=1)
+def spec_file(ref: str) -> str:
+    """The spec file a trial's object comes from: the path given, or the bundled library's file of a name."""
+    from ..lab.spec import is_spec_path, library_dir, library_names
+
+    if ref in library_names():
+        return str(library_dir() / f"{ref}.yaml")
+    return str(Path(ref).resolve()) if is_spec_path(ref) else ref
+
+
 def _lab():
     from ..lab import labs
 

@@ -113,8 +113,9 @@ def _run(names: list[str], *, trials: int, instances: str | None, methods: str |
     summary = result.to_dict()
     emit(summary, as_json, _show)
     if result.failed:
-        console.print(f"probeplan: {result.failed} trial(s) failed; see {out / 'report.md'}. "
-                      "Run the same command again to retry them.")
+        console.print(f"probeplan: {result.failed} trial(s) could not be run; each is listed with its error in "
+                      f"{out / 'report.md'}. The same command with the same --out runs only those again, which "
+                      "helps when a worker was killed or interrupted; an error of the trial itself will recur.")
         raise typer.Exit(1)
 
 

@@ -1,6 +1,7 @@
 """Commands: ``probeplan run`` (the whole pipeline on one scene) and ``probeplan bench run`` (its speed).
 
-Exit codes of ``run``: 0 when the plan is valid, 1 when it is not, 2 for bad input.
+Exit codes of ``run``: 0 when the plan is valid, 1 when it is not, 2 for bad input, 3 when the plan is valid
+but some object could not be probed (``unknown``, planned with the conservative assumption).
 """
 
 from __future__ import annotations
@@ -26,6 +27,10 @@ LlmOption = Annotated[str, typer.Option(
                                   "or replay:FILE.")]
 
 
+#: ``run``'s exit code when the plan is valid but some object could not be probed (docs/run.md).
+EXIT_UNKNOWN = 3
+
+
 def _show(d: dict) -> None:
     from rich.console import Console
     from rich.table import Table
@@ -36,7 +41,8 @@ def _show(d: dict) -> None:
     for o in d["objects"]:
         table.add_row(o["name"], ", ".join(o["properties"]), o["source"])
     Console().print(table)
-    print(f"objects: {len(d['objects'])} ({d['probed']} probed, {d['known']} from the knowledge base {d['kb']})")
+    print(f"objects: {len(d['objects'])} ({d['probed']} probed, {d['known']} from the knowledge base {d['kb']}"
+          + (f", {len(d['unknown'])} unknown" if d.get("unknown") else "") + ")")
     print(f"plan ({d['plan_length']} steps, shortest possible {d['optimal_length']}, planner {d['planner']}):")
     for i, step in enumerate(d["plan"], 1):
         print(f"  {i:3d}. {step}")
@@ -89,6 +95,8 @@ def run_cmd(
     emit(result.to_dict(), as_json, _show)
     if not result.success:
         raise typer.Exit(1)
+    if result.unknown:
+        raise typer.Exit(EXIT_UNKNOWN)
 
 
 @bench_app.command("run")

@@ -16,8 +16,13 @@ A probe can fail and still be worth another try: the lab reports an unstable
 simulation, or the prober refuses a record in which the grippers did not hold
 the object well enough (both raise :class:`~probeplan.lab.base.ProbeFailed`).
 The reasoner then probes the object again, each time a new attempt, up to
-``retries`` more times; the failed attempts go into the evidence, and only when
-every attempt failed does the run stop with the last error.
+``retries`` more times; the failed attempts go into the evidence.
+
+An object that still could not be probed after every attempt is ``unknown``
+(source ``unknown``): the run goes on with the conservative assumption
+:data:`UNKNOWN_ASSUMPTION` (plastic: it is never bent, folded or pushed, and it
+goes into the bin only once a compressible object is there), a warning says so,
+and nothing about it enters K, so a later run probes it again.
 """
 
 from __future__ import annotations
@@ -40,6 +45,12 @@ from .probing import ProbeDecision, Prober
 #: Where an object's properties came from in this run.
 SOURCE_KB = "kb"
 SOURCE_PROBED = "probed"
+SOURCE_UNKNOWN = "unknown"
+
+#: What the planner assumes about an object that could not be probed: the property whose rules are the
+#: strictest (rule 5: never bent, folded or pushed; rule 1: placed only after a compressible object), so a
+#: plan made with it does not act on the object in a way that could harm it, whatever it really is.
+UNKNOWN_ASSUMPTION = Property.PLASTIC
 
 #: How many times an object is probed again after a failed attempt before the reasoner gives up.
 PROBE_RETRIES = 2
@@ -73,8 +84,8 @@ class ReasonedObject:
     name: str
     detection: DetectedObject
     properties: frozenset[Property]
-    source: str                              # SOURCE_KB or SOURCE_PROBED
-    provenance: str                          # of the K entry: probed, manual or imported
+    source: str                              # SOURCE_KB, SOURCE_PROBED or SOURCE_UNKNOWN
+    provenance: str                          # of the K entry: probed, manual or imported ("" when unknown)
     evidence: dict
     probe: ProbeFiles | None = None          # only when probed in this run
     decision: ProbeDecision | None = None
@@ -201,6 +212,8 @@ class PropertyReasoner:
         # The name decides the action and what the target is called; the place comes from perception.
         target = replace(obj.detection.probe_target(), label=obj.name, dimension=dim)
         record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
+        if record is None or decision is None:
+            return self._unknown(obj, action, failed, i, n, reasoning)
         if decision.property not in allowed:
             raise ProbeplanError(
                 f"prober {self.prober.name!r} decided {decision.property.value} for {obj.name}, which a "
@@ -224,12 +237,29 @@ class PropertyReasoner:
         return ReasonedObject(obj.name, obj.detection, stored.properties, SOURCE_PROBED, stored.provenance.value,
                               stored.evidence, files, decision)
 
+    def _unknown(self, obj: NamedObject, action: ProbeAction, failed: list[dict], i: int, n: int,
+                 reasoning: Reasoning) -> ReasonedObject:
+        """Every attempt failed: the object is ``unknown``, planned as :data:`UNKNOWN_ASSUMPTION`, not put in K."""
+        last = failed[-1]["error"]
+        reasoning.warnings.append(
+            f"{obj.name}: could not be probed ({len(failed)} attempt(s); last: {last}); its property is unknown, "
+            f"planned as {UNKNOWN_ASSUMPTION.word} (never bent, folded or pushed; placed after a compressible "
+            "object) and not stored in the knowledge base")
+        evidence = {"method": self.prober.name if isinstance(self._prober, Prober) else "", "action": action.value,
+                    "unknown": True, "assumed": UNKNOWN_ASSUMPTION.value,
+                    "attempts": len(failed), "failed_attempts": failed}
+        self.progress(f"{obj.name}: unknown (planned as {UNKNOWN_ASSUMPTION.word})", i + 1, n)
+        return ReasonedObject(obj.name, obj.detection, frozenset({UNKNOWN_ASSUMPTION}), SOURCE_UNKNOWN, "",
+                              evidence)
+
     def _probe_until_decided(self, lab: Lab, target, action: ProbeAction, name: str, i: int, n: int,
-                             timings: dict[str, float]) -> tuple[ProbeRecord, ProbeDecision, list[dict]]:
+                             timings: dict[str, float]
+                             ) -> tuple[ProbeRecord | None, ProbeDecision | None, list[dict]]:
         """Probe and decide, again after a failed attempt (at most ``retries`` more times).
 
-        Returns the record and decision of the attempt that worked and, for each
-        one that failed before it, ``{attempt, stage: lab|prober, error}``.
+        Returns the record and decision of the attempt that worked (``None, None``
+        when every attempt failed) and, for each one that failed,
+        ``{attempt, stage: lab|prober, error}``.
         """
         failed: list[dict] = []
         attempts = self.retries + 1
@@ -254,4 +284,4 @@ class PropertyReasoner:
                 failed.append({"attempt": attempt, "stage": stage, "error": str(e)})
                 continue
             return record, decision, failed
-        raise ProbeplanError(f"probing {name} failed {attempts} time(s); last: {failed[-1]['error']}")
+        return None, None, failed

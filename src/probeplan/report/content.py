@@ -106,6 +106,9 @@ def _summary(run: RunResult) -> list[Block]:
     blocks: list[Block] = [
         Heading(1, title),
         Para(verdict, tone),
+        *([Para(f"Could not be probed, so their property is unknown: {', '.join(run.unknown)}. The plan treats "
+                "them as plastic (never bent, folded or pushed; placed once a compressible object is in the bin), "
+                "and they were not added to the knowledge base.", "bad")] if run.unknown else []),
         Para(f"{n} object{'s' if n != 1 else ''} on the table: {run.probed} probed by the robot in this run, "
              f"{run.known} already in the knowledge base. Instruction: “{scene.instruction}” "
              f"Total time {run.timings.get('total', 0):.1f} s; {run.llm_calls} language-model call"
@@ -164,6 +167,8 @@ def _scene(run: RunResult) -> list[Block]:
 def _source_words(o: dict) -> str:
     if o["source"] == "probed":
         return "probed in this run"
+    if o["source"] == "unknown":
+        return "unknown: could not be probed (planned with the conservative assumption; not stored)"
     return f"knowledge base ({o['provenance']})"
 
 
@@ -172,6 +177,10 @@ def _evidence_line(o: dict) -> str:
     method = ev.get("method", "")
     if o["source"] == "kb":
         return f"stored earlier{', decided by ' + method if method else ''}"
+    if o["source"] == "unknown":
+        failed = ev.get("failed_attempts") or [{}]
+        return (f"{ev.get('action', '')} failed {ev.get('attempts', len(failed))} time(s); last: "
+                f"{failed[-1].get('error', '')}")
     bits = [f"{ev.get('action', '')}, decided by {method}"]
     summary = ev.get("sensing_summary") or {}
     if "peak_force_n" in summary:
@@ -183,7 +192,7 @@ def _properties(run: RunResult) -> list[Block]:
     rows, tones = [], []
     for o in run.objects:
         rows.append([o["name"], _words(o["properties"]), _source_words(o), _evidence_line(o)])
-        tones.append(o["source"])
+        tones.append("bad" if o["source"] == "unknown" else o["source"])
     meanings = [f"`{p.value}`: {PROPERTY_MEANINGS[p]}" for p in Property]
     return [Heading(2, "2. Physical properties", "properties"),
             Para("Each object's property and where it came from. A probed object was acted on by the robot in this "
@@ -255,7 +264,8 @@ def _probes(run: RunResult) -> list[Block]:
     blocks: list[Block] = [Heading(2, "3. Probes", "probes")]
     probed = [o for o in run.objects if o["source"] == "probed"]
     known = [o for o in run.objects if o["source"] == "kb"]
-    if not probed:
+    unknown = [o for o in run.objects if o["source"] == "unknown"]
+    if not probed and not unknown:
         blocks.append(Para("Nothing was probed: every object was already in the knowledge base."))
     for o in probed:
         ev = o["evidence"]
@@ -270,6 +280,15 @@ def _probes(run: RunResult) -> list[Block]:
         blocks += _evidence_blocks(ev)
         if ev.get("sensing"):
             blocks.append(Para(f"The robot's sensing over time (CSV, one row per sample): `{_rel(ev['sensing'], run)}`"))
+    for o in unknown:
+        ev = o["evidence"] or {}
+        blocks += [Heading(3, f"{o['name']}: {ev.get('action', '')} failed → unknown"),
+                   Para(f"Every attempt to probe it failed, so its property is unknown. The plan treats it as "
+                        f"{_words([ev.get('assumed', 'is_plastic')])} (never bent, folded or pushed; placed only once a "
+                        "compressible object is in the bin), and it was not added to the knowledge base.", "bad"),
+                   Table(["attempt", "stage", "error"],
+                         [[str(f.get("attempt", "")), f.get("stage", ""), f.get("error", "")]
+                          for f in ev.get("failed_attempts") or []])]
     if known:
         blocks += [Heading(3, "Known objects"),
                    Para("These came from the knowledge base with no action. When an earlier run probed them, its "

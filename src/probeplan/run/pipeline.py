@@ -172,4 +172,5 @@ def _result(options: RunOptions, scene: LabScene, scene_source: str, kb_path: st
         warnings=warnings,
         files={**views, **plan_files},
         out=str(Path(options.out).resolve()),
+        unknown=[o.name for o in reasoning.objects if o.source == "unknown"],
     )
