@@ -113,9 +113,10 @@ def _run(names: list[str], *, trials: int, instances: str | None, methods: str |
     summary = result.to_dict()
     emit(summary, as_json, _show)
     if result.failed:
-        console.print(f"probeplan: {result.failed} trial(s) could not be run; each is listed with its error in "
-                      f"{out / 'report.md'}. The same command with the same --out runs only those again, which "
-                      "helps when a worker was killed or interrupted; an error of the trial itself will recur.")
+        console.print(f"probeplan: {result.failed} trial(s) failed; each is listed with its error in "
+                      f"{out / 'report.md'}. The same command with the same --out runs only those again once their "
+                      "cause is fixed (a missing cassette, a killed worker); the seeds are deterministic, so with "
+                      "nothing changed they fail the same way.")
         raise typer.Exit(1)
 
 
