@@ -100,7 +100,10 @@ def test_measured_prober_on_a_lookalike_pair(tmp_path):
         assert r["evidence"]                                 # the prober says why
     assert {t["target"] for t in run.summary.targets} == {
         "measured ≥ 98 % overall (objects 1–14)", "measured ≥ 98 % on the look-alike experiment (5, A, B, 7, C)",
-        "measured ≥ 98 % on the look-alikes A, B, C", "measured: no failed trial"}
+        "measured ≥ 98 % on the look-alikes A, B, C", "measured: no failed trial",
+        "every object probes in ≤ 5 s wall", "median probe ≤ 1 s wall"}
+    assert run.summary.metrics["probe_wall_s"]["trials"] == 2
+    assert run.summary.metrics["probe_wall_s"]["max"] == max(r["probe_wall_s"] for r in by.values())
     # A alone is scored apart from its twin 5
     assert run.summary.metrics["lookalikes_only"]["measured"] == (100.0 if by["A"]["correct"] else 0.0)
     report = (tmp_path / "report.md").read_text()

@@ -53,9 +53,9 @@ class CountingLab:
     def capture_background(self):
         return self.lab.capture_background()
 
-    def probe(self, target, action):
+    def probe(self, target, action, strength=1.0):
         self.probes.append((target.label, action))
-        return self.lab.probe(target, action)
+        return self.lab.probe(target, action, strength=strength)
 
 
 @pytest.fixture(scope="module")
@@ -172,11 +172,11 @@ class FlakyLab(CountingLab):
         super().__init__(lab)
         self.label, self.failures = label, list(failures)
 
-    def probe(self, target, action):
+    def probe(self, target, action, strength=1.0):
         self.probes.append((target.label, action))
         if target.label == self.label and self.failures:
             raise self.failures.pop(0)
-        return self.lab.probe(target, action)
+        return self.lab.probe(target, action, strength=strength)
 
 
 class RefusingProber(ScriptedProber):

@@ -36,11 +36,11 @@ class UnprobeableLab(Lab):
     def capture_background(self):
         return self.lab.capture_background()
 
-    def probe(self, target, action):
+    def probe(self, target, action, strength=1.0):
         UnprobeableLab.probes.append(target.label)
         if target.label.startswith(UNPROBEABLE):
             raise ProbeFailed(ERROR)
-        return self.lab.probe(target, action)
+        return self.lab.probe(target, action, strength=strength)
 
     def close(self):
         self.lab.close()

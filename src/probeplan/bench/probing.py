@@ -126,14 +126,15 @@ class ProbingBenchmark(Benchmark):
                 "truth": truth.value if truth else None, "scene_seed": trial.scene_seed}
         stage, start = "lab", time.perf_counter()
         try:
-            probe = stages.probe_object(spec, trial.scene_seed, name=name)
-            stage = "prober"
-            try:
-                decided, evidence = stages.decide_property(trial, probe)
-            except ProbeplanError as e:
-                if not stages.is_no_answer(e):
-                    raise
-                decided, evidence = None, {"no_answer": str(e)}   # the model decided nothing usable: wrong
+            with stages.open_lab() as lab:
+                probe = stages.probe_object(spec, trial.scene_seed, name=name, lab=lab)
+                stage = "prober"
+                try:
+                    decided, evidence = stages.decide_property(trial, probe, lab=lab)
+                except ProbeplanError as e:
+                    if not stages.is_no_answer(e):
+                        raise
+                    decided, evidence = None, {"no_answer": str(e)}   # the model decided nothing usable: wrong
         except Exception as e:  # noqa: BLE001 — a probe that fails is a miss of this trial, never a lost trial
             error = str(e) if isinstance(e, ProbeplanError) else f"{type(e).__name__}: {e}"
             detail = {} if isinstance(e, ProbeplanError) else {"traceback": traceback.format_exc(limit=6)}
@@ -144,12 +145,13 @@ class ProbingBenchmark(Benchmark):
             **base, "name": probe.name, "action": probe.action,
             "decided": decided.value if decided else None,
             "correct": None if truth is None else decided == truth, "failed": False, "stage": "", "error": "",
+            "margin": evidence.get("margin"), "reprobed": "reprobe" in evidence,
             "probe_wall_s": round(probe.wall_s, 3), "evidence": evidence,
         }
 
     def csv_fields(self, records: list[dict]) -> list[str]:
         return ["object", "spec", "spec_file", "name", "action", "truth", "decided", "correct", "failed", "stage",
-                "error", "scene_seed", "probe_wall_s"]
+                "error", "margin", "reprobed", "scene_seed", "probe_wall_s"]
 
     # ---- aggregation -----------------------------------------------------------------------------
     @staticmethod
@@ -182,12 +184,30 @@ class ProbingBenchmark(Benchmark):
             s.targets.append({"target": f"{m}: no failed trial", "measured": f"{n} of {total} failed",
                               "met": n == 0})
 
+    @staticmethod
+    def _speed(s: Summary, records: list[dict]) -> None:
+        """Wall time of each trial's probing (both probes under the re-probe rule): median and slowest."""
+        import statistics
+
+        times = [r["result"]["probe_wall_s"] for r in records if r["result"].get("probe_wall_s") is not None]
+        if not times:
+            return
+        med, worst = statistics.median(times), max(times)
+        slowest = max(records, key=lambda r: r["result"].get("probe_wall_s") or 0.0)
+        s.metrics["probe_wall_s"] = {"median": round(med, 3), "max": round(worst, 3), "trials": len(times),
+                                     "slowest": f"{slowest['case']} (trial {slowest['index']})"}
+        s.targets.append({"target": "every object probes in ≤ 5 s wall", "measured": f"slowest {worst:.2f} s "
+                          f"({s.metrics['probe_wall_s']['slowest']})", "met": worst <= 5.0})
+        s.targets.append({"target": "median probe ≤ 1 s wall", "measured": f"{med:.2f} s over {len(times)} trials",
+                          "met": med <= 1.0})
+
     def summarise(self, records: list[dict], opts: SweepOptions) -> Summary:
         s = Summary(self.name)
         methods = list(self.records_by_method(records, opts))
         if opts.objects_dir:
             self._user_table(s, records, methods, opts)
             self._failures(s, records, methods)
+            self._speed(s, records)
             return s
         pp = paper("probing")
         cases = sorted({r["case"] for r in records}, key=index_order)
@@ -216,6 +236,7 @@ class ProbingBenchmark(Benchmark):
         s.metrics["by_object"] = {c: {m: self._accuracy(records, m, {c})[0] for m in methods} for c in cases}
         self._lookalike_table(s, records, methods, cases)
         self._failures(s, records, methods)
+        self._speed(s, records)
         s.metrics["headline"] = [f"{m}: {overall[m][0]} % over {overall[m][1]} trials of objects 1–14"
                                  for m in methods if overall[m][1]]
         if "measured" in methods and overall["measured"][1]:

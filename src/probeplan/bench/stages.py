@@ -243,28 +243,45 @@ class ProbeOutcome:
     wall_s: float
 
 
-def probe_object(spec: str, seed: int, *, name: str | None = None) -> ProbeOutcome:
-    """Lay one object on the table, find it with perception and probe it with its dimension's action."""
+def probe_object(spec: str, seed: int, *, name: str | None = None, lab=None) -> ProbeOutcome:
+    """Lay one object on the table, find it with perception and probe it with its dimension's action.
+
+    ``lab``: an open lab to use (and leave open, for a second probe); by default one made and closed here.
+    """
     import time
+    from contextlib import nullcontext
 
     from ..reasoner.probing.calibration import probe_alone
 
     t0 = time.perf_counter()
-    with _lab() as lab:
+    with (nullcontext(lab) if lab is not None else _lab()) as lab:
         name, target, record = probe_alone(lab, spec, seed, name=name)
     return ProbeOutcome(name, record.action.value, target, record, time.perf_counter() - t0)
 
 
-def decide_property(trial: Trial, probe: ProbeOutcome) -> tuple[Any, dict]:
+def open_lab():
+    """A lab for one trial (a context manager that closes it)."""
+    return _lab()
+
+
+def decide_property(trial: Trial, probe: ProbeOutcome, lab=None) -> tuple[Any, dict]:
     """The property the trial's method decides from the probe, and the evidence it gives for it.
 
     Every method is a prober registered by name: ``measured`` offline, the language-model
-    variants with the trial's chat model.
+    variants with the trial's chat model. With the trial's open ``lab``, ``measured`` follows the
+    re-probe rule (:mod:`probeplan.reasoner.probing.reprobe`): a close decision probes again, firmer.
     """
     probers = _probers()
     if trial.method == "measured":
-        d = probers.create("measured").decide(probe.record, probe.name)
-        return d.property, d.evidence
+        from ..reasoner.probing.reprobe import decide_with_reprobe
+
+        again = None
+        if lab is not None:
+            def again(strength: float):
+                return lab.probe(probe.target, probe.record.action, strength=strength)
+        kept = decide_with_reprobe(probers.create("measured"), probe.record, probe.name, again)
+        probe.wall_s += sum(r.wall_time_s for r in kept.records[1:])
+        return kept.decision.property, kept.decision.evidence
     model = chat_model(trial)
     try:
         d = probers.create(trial.method, model=model).decide(probe.record, probe.name)

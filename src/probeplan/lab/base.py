@@ -152,6 +152,7 @@ class ProbeRecord:
     sim_time_s: float
     wall_time_s: float
     table_height: float
+    strength: float = 1.0                     # how firm the probe was, relative to the standard one (Lab.probe)
 
 
 @dataclass
@@ -181,11 +182,14 @@ class Lab(abc.ABC):
         """The same cameras looking at the empty table (taken once, as a real robot would)."""
 
     @abc.abstractmethod
-    def probe(self, target: ProbeTarget, action: ProbeAction) -> ProbeRecord:
+    def probe(self, target: ProbeTarget, action: ProbeAction, strength: float = 1.0) -> ProbeRecord:
         """Carry out ``action`` then recover on the object at ``target``, capturing before, during and after.
 
         Each call is a new attempt (a simulator draws it afresh); a probe that failed this time raises
-        :class:`ProbeFailed`.
+        :class:`ProbeFailed`. ``strength`` above 1 asks for a firmer probe, a larger deformation than the
+        standard one (the reasoner's second probe of an object it could not decide clearly): the acting
+        arm may exert ``strength`` times its usual force and a push goes ``strength`` times as deep. A lab
+        that cannot vary its probe may ignore it; the record says which strength was used.
         """
 
     def close(self) -> None:

@@ -451,11 +451,43 @@ class Station:
         return record
 
 
-def run_probe(spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str) -> ProbeRecord:
+#: The firmest probe a lab is asked for: the arm's force and a push's depth at most this many times the standard.
+MAX_STRENGTH = 2.0
+#: A push never goes deeper than this fraction of the object's height, however firm.
+MAX_PUSH_DEPTH_FRACTION = 0.8
+
+
+def firmer(cfg: dict, strength: float) -> dict:
+    """The world configuration of a probe ``strength`` times as firm as the standard one.
+
+    The moving arm may exert ``strength`` times its force and torque; a push's force limit and its
+    commanded depth grow alike (the depth at most :data:`MAX_PUSH_DEPTH_FRACTION` of the height).
+    Bend and fold keep their angles, already close to the largest the motions allow: what changes is
+    how hard the arm may pull an object that resists.
+    """
+    import copy
+
+    if not (isinstance(strength, (int, float)) and math.isfinite(strength) and 0.0 < strength <= MAX_STRENGTH):
+        raise ValueError(f"probe strength must be in (0, {MAX_STRENGTH}], got {strength!r}")
+    if strength == 1.0:
+        return cfg
+    out = copy.deepcopy(cfg)
+    moving = out["end_effector"]["moving"]
+    moving["max_force"] = float(moving["max_force"]) * strength
+    moving["max_torque"] = float(moving["max_torque"]) * strength
+    push = out["actions"]["push"]
+    push["force_limit"] = float(push["force_limit"]) * strength
+    push["depth_fraction"] = min(float(push["depth_fraction"]) * strength, MAX_PUSH_DEPTH_FRACTION)
+    return out
+
+
+def run_probe(spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str,
+              strength: float = 1.0) -> ProbeRecord:
     t0 = time.perf_counter()
-    station = Station(spec, target, action, cfg, seed, label)
+    station = Station(spec, target, action, firmer(cfg, strength), seed, label)
     record = station.run()
     record.wall_time_s = time.perf_counter() - t0
+    record.strength = float(strength)
     return record
 
 

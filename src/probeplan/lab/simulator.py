@@ -132,13 +132,14 @@ class MujocoLab(Lab):
             raise ProbeplanError(f"no object at ({p[0]:.3f}, {p[1]:.3f}) on the table to probe")
         return best
 
-    def probe(self, target: ProbeTarget, action: ProbeAction) -> ProbeRecord:
+    def probe(self, target: ProbeTarget, action: ProbeAction, strength: float = 1.0) -> ProbeRecord:
         from .probing import run_probe
 
         index = self.object_at(target.position)
         self._probes += 1
         return run_probe(self.specs[index], target, ProbeAction(action), self.cfg,
-                         seed=self.seed * 1000 + self._probes, label=target.label or self.specs[index].name)
+                         seed=self.seed * 1000 + self._probes, label=target.label or self.specs[index].name,
+                         strength=strength)
 
     def close(self) -> None:
         if self._renderer is not None:
@@ -146,14 +147,15 @@ class MujocoLab(Lab):
         self._model = self._data = self._renderer = None
 
 
-def probe_spec(spec: ObjectSpec, action: ProbeAction, seed: int = 0, world: dict | None = None, label: str = "") -> ProbeRecord:
+def probe_spec(spec: ObjectSpec, action: ProbeAction, seed: int = 0, world: dict | None = None, label: str = "",
+               strength: float = 1.0) -> ProbeRecord:
     """Probe one object on its own at the station, with a target measured from its spec (the ``probe`` command)."""
     from .probing import run_probe
 
     ex, ey, ez = spec.geometry.extents()
     target = ProbeTarget((0.0, 0.0), (ex, ey), ez, spec.dimension, label or spec.name)
     return run_probe(spec, target, ProbeAction(action), world if world is not None else world_config(),
-                     seed=seed, label=label or spec.name)
+                     seed=seed, label=label or spec.name, strength=strength)
 
 
 def scene_from_file(path: Path | str) -> LabScene:

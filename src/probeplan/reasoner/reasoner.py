@@ -41,6 +41,7 @@ from ..model import (
 from .namers import Namer, NamedObject
 from .perception import DetectedObject, Perception, perceive
 from .probing import ProbeDecision, Prober
+from .probing.reprobe import decide_with_reprobe
 
 #: Where an object's properties came from in this run.
 SOURCE_KB = "kb"
@@ -152,6 +153,7 @@ class PropertyReasoner:
         self._prober = prober
         self.out_dir = Path(out_dir) if out_dir is not None else None
         self.progress = progress or (lambda description, done, total: None)
+        self._other_records: list[ProbeRecord] = []     # the re-probe rule's probes not kept, of the last object
 
     @property
     def prober(self) -> Prober:
@@ -221,6 +223,8 @@ class PropertyReasoner:
 
         t = time.perf_counter()
         files = save_probe(record, self.out_dir / "probes" / obj.name) if self.out_dir is not None else None
+        others = [save_probe(r, self.out_dir / "probes" / obj.name / f"strength_{r.strength:g}")
+                  for r in self._other_records] if self.out_dir is not None else []
         timings["save"] += time.perf_counter() - t
         evidence = {"method": decision.method or self.prober.name, "action": action.value,
                     "prober": decision.evidence, "attempts": len(failed) + 1}
@@ -229,6 +233,15 @@ class PropertyReasoner:
         if files is not None:
             evidence.update(images=files.to_dict()["images"], sensing=str(files.sensing),
                             sensing_summary=files.sensing_summary)
+        reprobe = decision.evidence.get("reprobe")
+        if reprobe and files is not None:
+            # each probe's images next to its summary: the kept one's are the object's own, above
+            other = {r.strength: f for r, f in zip(self._other_records, others)}
+            for k, p in enumerate(reprobe["probes"]):
+                if k == reprobe["chosen"]:
+                    p["images"] = files.to_dict()["images"]
+                elif "error" not in p and p.get("strength") in other:
+                    p["images"] = other[p["strength"]].to_dict()["images"]
 
         t = time.perf_counter()
         stored = self.kb.put(Entry(obj.name, {decision.property}, Provenance.PROBED, evidence))
@@ -263,6 +276,20 @@ class PropertyReasoner:
         """
         failed: list[dict] = []
         attempts = self.retries + 1
+        again_s = [0.0]
+        self._other_records = []
+
+        def probe_again(strength: float) -> ProbeRecord:
+            """The re-probe rule's second, firmer probe of the same object (its time counts as probing)."""
+            self.progress(f"probing {name} again, {strength}× firmer (the decision was close)", i, n)
+            t0 = time.perf_counter()
+            try:
+                return lab.probe(target, action, strength=strength)
+            finally:
+                spent = time.perf_counter() - t0
+                timings["probe"] += spent
+                again_s[0] += spent
+
         for attempt in range(1, attempts + 1):
             again = f", attempt {attempt} of {attempts}" if attempt > 1 else ""
             self.progress(f"probing {name} ({action.value}{again})", i, n)
@@ -277,11 +304,13 @@ class PropertyReasoner:
                 self.progress(f"deciding {name} ({self.prober.name})", i, n)
                 t = time.perf_counter()
                 try:
-                    decision = self.prober.decide(record, name)
+                    kept = decide_with_reprobe(self.prober, record, name, probe_again)
                 finally:
-                    timings["decide"] += time.perf_counter() - t
+                    timings["decide"] += time.perf_counter() - t - again_s[0]
+                    again_s[0] = 0.0
             except ProbeFailed as e:
                 failed.append({"attempt": attempt, "stage": stage, "error": str(e)})
                 continue
-            return record, decision, failed
+            self._other_records = [r for k, r in enumerate(kept.records) if k != kept.chosen]
+            return kept.record, kept.decision, failed
         return None, None, failed

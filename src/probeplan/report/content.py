@@ -222,7 +222,20 @@ def _evidence_blocks(ev: dict) -> list[Block]:
     principal = prober.pop("principal_measure", None)
     path = _decision_path(prober.pop("branch", None) or [])
     measurements = prober.pop("measurements", None)
+    reprobe = prober.pop("reprobe", None)
     blocks: list[Block] = []
+    if isinstance(reprobe, dict) and reprobe.get("probes"):
+        kept = reprobe.get("chosen", 0)
+        blocks += [Para(f"The first probe's decision was close to a threshold ({reprobe.get('why', '')}), so the "
+                        "robot probed the object again with a larger deformation; the clearer of the two decided."),
+                   Table(["probe", "strength", "decided", "margin", "path", ""],
+                         [[str(k + 1), _fmt(q.get("strength")), q.get("property", "failed"), _fmt(q.get("margin")),
+                           q.get("summary") or q.get("error", ""), "kept" if k == kept else ""]
+                          for k, q in enumerate(reprobe["probes"])])]
+        for k, q in enumerate(reprobe["probes"]):
+            if k != kept and q.get("images"):
+                blocks.append(Details(f"probe {k + 1} (strength {_fmt(q.get('strength'))}), not kept",
+                                      [_probe_figures(q["images"], "side")]))
     if path is not None:
         blocks += [Para("The decision tree's path through this probe:"), path]
     if summary_text and path is None:

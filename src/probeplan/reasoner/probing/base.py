@@ -29,9 +29,13 @@ class ProbeDecision:
     property: Property
     evidence: dict = field(default_factory=dict)
     method: str = ""
+    #: How clearly the measurements decided: the smallest distance of a measure to its node's threshold, in
+    #: units of that threshold (0: on the threshold). ``None`` for probers without thresholds (language models).
+    margin: float | None = None
 
     def to_dict(self) -> dict:
-        return {"property": self.property.value, "method": self.method, "evidence": self.evidence}
+        return {"property": self.property.value, "method": self.method, "margin": self.margin,
+                "evidence": self.evidence}
 
 
 class Prober(abc.ABC):

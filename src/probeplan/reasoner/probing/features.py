@@ -12,7 +12,9 @@ the action of its dimension is designed to change, compared across the captures:
   axis (the square root of the smaller second moment), in units of its spread
   along the axis before the action. A straight rod keeps its small spread (its
   width) whatever its pose, and even with its ends hidden by the grippers; bent
-  into an arc it spreads. Changes are differences of that spread.
+  into an arc it spreads. The change is the spread of the centreline alone:
+  the rod's width (its spread before) is taken out in quadrature, so a thick
+  hose and a thin wire bent alike read alike.
 - 2D (fold): the area of the convex hull of the sheet's top-view footprint, in
   m² from the calibrated camera: the region the sheet spans. Folding one half
   onto the other halves it; lying flat again the sheet spans all of it wherever
@@ -362,20 +364,36 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
 
 #: What ``change_during`` and ``change_after`` are measured on, per dimension (for the evidence).
 PRINCIPAL_MEASURE = {
-    Dimension.D1: "top-view spread across the rod's axis, per spread along it before (increase since before)",
+    Dimension.D1: "top-view spread of the rod's centreline across its axis (silhouette spread with the rod's own "
+                  "width taken out in quadrature), per spread along it before",
     Dimension.D2: "area of the top-view footprint's convex hull (fraction lost since before); after, also the "
                   "side-view rise of the sheet off the table (per half its length), whichever is larger",
     Dimension.D3: "height: sensed indentation fraction during, side-view height lost after",
 }
 
 
+def centreline_spread(spread: float, straight: float) -> float:
+    """The spread of a rod's centreline across its axis, from its silhouette's ``spread`` and its spread straight.
+
+    A straight rod's silhouette spreads across its axis by its width alone (``straight``, measured before the
+    action); bent, its centreline spreads too, and the two variances add. The square root of the difference
+    is the centreline's own spread, signed (negative when the silhouette came out narrower than before,
+    which only noise or occlusion can do).
+    """
+    d = spread * spread - straight * straight
+    return math.copysign(math.sqrt(abs(d)), d)
+
+
 def _changes(f: dict[str, float], dimension: Dimension) -> dict:
     """How much the action changed the object's principal measure, during it and after recovery."""
     out: dict = {"principal_measure": PRINCIPAL_MEASURE[dimension]}
     if dimension is Dimension.D1:
-        # bending turns a straight silhouette into an arc, which spreads across its principal axis
-        out["change_during"] = f["during_spread"] - f["before_spread"]
-        out["change_after"] = f["after_spread"] - f["before_spread"]
+        # bending turns a straight silhouette into an arc, which spreads across its principal axis. The
+        # silhouette's spread is the centreline's and the rod's own width's together (variances add), so the
+        # width is taken out: what is left is how far the centreline left a straight line, the same for a
+        # 3 mm wire and a 2 cm hose
+        out["change_during"] = centreline_spread(f["during_spread"], f["before_spread"])
+        out["change_after"] = centreline_spread(f["after_spread"], f["before_spread"])
     elif dimension is Dimension.D2:
         # folding lays one half on the other: the region the sheet spans halves; flat again, it spans all of
         # it. The hull, not the visible pixels: an arm lying across a sheet that did not fold hides part of it

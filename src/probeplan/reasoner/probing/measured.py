@@ -101,8 +101,21 @@ def check_grasp(features: dict, deformed: bool) -> None:
                              "and its shape did not change, which says nothing about its stiffness; probe it again")
 
 
+def node_margin(value: float, threshold: float) -> float:
+    """How far a measure lies from its threshold, in units of the threshold: ``|value − threshold| / threshold``.
+
+    Every measure of the tree is dimensionless and every threshold positive, so this reads the same for
+    every node and every dimension: 0.5 means the value is half a threshold away from flipping the answer.
+    """
+    return abs(value - threshold) / threshold
+
+
 def classify(features: dict, dimension: Dimension, thresholds: Thresholds) -> tuple[Property, list[dict]]:
-    """Walk the tree on measured ``features``; return the property and the branch taken, node by node."""
+    """Walk the tree on measured ``features``; return the property and the branch taken, node by node.
+
+    Each node of the branch carries its ``margin`` (:func:`node_margin`); the decision's margin is the
+    smallest of them.
+    """
     change, residual = features["change_during"], features["residual"]
     if not math.isfinite(change):
         raise ProbeplanError("probe record: the object's shape during the action could not be measured")
@@ -110,14 +123,16 @@ def classify(features: dict, dimension: Dimension, thresholds: Thresholds) -> tu
     deformed = change > thresholds.change
     check_grasp(features, deformed)
     branch.append({"node": "shape changed during the action?", "measure": "change_during",
-                   "value": _rounded(change), "threshold": thresholds.change, "answer": "yes" if deformed else "no"})
+                   "value": _rounded(change), "threshold": thresholds.change, "answer": "yes" if deformed else "no",
+                   "margin": _rounded(node_margin(change, thresholds.change))})
     if not deformed:
         return Property.RIGID, branch
     if not math.isfinite(residual):
         raise ProbeplanError("probe record: the object's shape after recovery could not be measured")
     kept = residual > thresholds.residual
     branch.append({"node": "change remained after recovery?", "measure": "residual",
-                   "value": _rounded(residual), "threshold": thresholds.residual, "answer": "yes" if kept else "no"})
+                   "value": _rounded(residual), "threshold": thresholds.residual, "answer": "yes" if kept else "no",
+                   "margin": _rounded(node_margin(residual, thresholds.residual))})
     return (Property.PLASTIC if kept else ELASTIC_PROPERTY[dimension]), branch
 
 
@@ -127,6 +142,7 @@ def decide(record: ProbeRecord, name: str, thresholds: Thresholds | None = None)
     thresholds = thresholds or Thresholds.load()
     feats = measure(record, dimension)
     prop, branch = classify(feats, dimension, thresholds)
+    margin = min(b["margin"] for b in branch)
     evidence = {
         "dimension": dimension.value,
         "action": record.action.value,
@@ -134,10 +150,12 @@ def decide(record: ProbeRecord, name: str, thresholds: Thresholds | None = None)
         "measurements": {k: _rounded(v) for k, v in feats.items()},
         "thresholds": thresholds.to_dict(),
         "branch": branch,
+        "margin": margin,
+        "strength": record.strength,
         "summary": "; ".join(f"{b['node']} {b['answer']} ({b['measure']} {b['value']} vs {b['threshold']})"
-                             for b in branch) + f" → {prop.word}",
+                             for b in branch) + f" → {prop.word} (margin {margin:.2f})",
     }
-    return ProbeDecision(prop, evidence, method="measured")
+    return ProbeDecision(prop, evidence, method="measured", margin=margin)
 
 
 @probers.register("measured")
