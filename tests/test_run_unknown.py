@@ -11,7 +11,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from probeplan.knowledge import KnowledgeBase
 from probeplan.lab import labs
-from probeplan.lab.base import Lab, ProbeFailed
+from probeplan.lab.base import Lab, ProbeFailed, ProbeRefused
 from probeplan.model import Primitive, Property, Step
 
 UNPROBEABLE = "black_1D_line"
@@ -107,3 +107,26 @@ def test_an_object_that_cannot_be_probed_is_unknown_and_the_run_goes_on(tmp_path
     assert {o["name"]: o["source"] for o in again["objects"]} == {
         UNPROBEABLE: "probed", "white_3D_cylinder": "kb", "white_3D_cuboid": "kb"}
     assert {o["name"]: o["properties"] for o in again["objects"]}[UNPROBEABLE] == [Property.BENDABLE.value]
+
+
+def test_an_object_the_lab_refuses_to_probe_is_unknown_at_once(tmp_path, scene, cli, monkeypatch):
+    refusal = "paper_10.yaml: field 'diameter' = 0.2 m is outside the lab's supported range (docs/lab.md)"
+
+    class RefusingLab(UnprobeableLab):
+        def probe(self, target, action, strength=1.0):
+            UnprobeableLab.probes.append(target.label)
+            if target.label.startswith(UNPROBEABLE):
+                raise ProbeRefused(refusal)
+            return self.lab.probe(target, action, strength=strength)
+
+    monkeypatch.setitem(labs._factories, "mujoco", RefusingLab)
+    UnprobeableLab.probes.clear()
+    code, stdout, err = cli("run", "--scene", str(scene), "--seed", "1", "--kb", str(tmp_path / "kb.sqlite"),
+                            "--out", str(tmp_path / "out"), "--json", "--quiet")
+    assert code == 3, err
+    data = json.loads(stdout)
+    cable = {o["name"]: o for o in data["objects"]}[UNPROBEABLE]
+    assert cable["source"] == "unknown" and cable["evidence"]["attempts"] == 1      # a refusal is not retried
+    assert cable["evidence"]["failed_attempts"] == [{"attempt": 1, "stage": "lab", "error": refusal, "refused": True}]
+    assert UnprobeableLab.probes.count(UNPROBEABLE) == 1
+    assert any(refusal in w for w in data["warnings"]) and data["success"]

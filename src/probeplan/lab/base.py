@@ -27,6 +27,13 @@ class ProbeFailed(ProbeplanError):
     """
 
 
+class ProbeRefused(ProbeplanError):
+    """The lab will not probe this object at all: its spec is outside what the lab supports, or its model
+    cannot be built. Another attempt would be refused alike, so the property reasoner does not retry; the
+    object is reported ``unknown`` and the run goes on.
+    """
+
+
 #: The two views of the paper (Sec. 4.1.1, M = 2).
 VIEWS = ("top", "side")
 #: The three captures of a probe (Sec. 4.1.2): before the deforming action, during it, after recovery.

@@ -18,7 +18,9 @@ the object well enough (both raise :class:`~probeplan.lab.base.ProbeFailed`).
 The reasoner then probes the object again, each time a new attempt, up to
 ``retries`` more times; the failed attempts go into the evidence.
 
-An object that still could not be probed after every attempt is ``unknown``
+An object that still could not be probed after every attempt, or that the lab
+refuses to probe at all (:class:`~probeplan.lab.base.ProbeRefused`: outside what
+it supports; not retried), is ``unknown``
 (source ``unknown``): the run goes on with the conservative assumption
 :data:`UNKNOWN_ASSUMPTION` (plastic: it is never bent, folded or pushed, and it
 goes into the bin only once a compressible object is there), a warning says so,
@@ -34,7 +36,7 @@ from typing import Callable
 
 from ..images import save_png
 from ..knowledge import Entry, KnowledgeBase, Provenance
-from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, Views
+from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, ProbeRefused, Views
 from ..model import (
     ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task, possible_properties,
 )
@@ -311,6 +313,9 @@ class PropertyReasoner:
             except ProbeFailed as e:
                 failed.append({"attempt": attempt, "stage": stage, "error": str(e)})
                 continue
+            except ProbeRefused as e:       # the lab will not probe it at all: another attempt cannot help
+                failed.append({"attempt": attempt, "stage": stage, "error": str(e), "refused": True})
+                break
             self._other_records = [r for k, r in enumerate(kept.records) if k != kept.chosen]
             return kept.record, kept.decision, failed
         return None, None, failed
