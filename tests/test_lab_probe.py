@@ -212,8 +212,10 @@ def test_probe_through_the_lab_interface_acts_on_what_is_at_the_target():
         with pytest.raises(ProbeplanError, match="no object at"):
             lab.probe(ProbeTarget((0.9, 0.9), (0.05, 0.05), 0.05, Dimension.D3), ProbeAction.PUSH)
     fields = set(vars(rec))
+    # strength is how firm the robot was told to probe: its own command, not something about the object
     assert fields == {"action", "target", "images", "background", "cameras", "sensing", "sim_time_s",
-                      "wall_time_s", "table_height"}
+                      "wall_time_s", "table_height", "strength"}
+    assert rec.strength == 1.0
     assert set(rec.sensing.extra) <= {"cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "grippers_closed",
                                       "commanded_travel"}  # the robot's own signals, no material numbers
 
