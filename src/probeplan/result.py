@@ -94,7 +94,7 @@ class RunResult:
     scene: SceneInfo
     stages: StageChoices
     kb: str                                   # the knowledge base's path
-    objects: list[JSON]                       # per object: name, properties, source ("probed" / "kb"), evidence …
+    objects: list[JSON]                       # per object: name, properties, source (probed / kb / unknown), evidence …
     probed: int
     known: int
     naming: JSON
@@ -116,6 +116,8 @@ class RunResult:
     status: str = "completed"                 # "failed": a stage failed (exit 4); the plan fields are then empty
     failed_stage: str | None = None           # the stage that failed (a language-model stage name, or a step)
     error: str | None = None                  # its one-line error
+    #: names of the objects that could not be probed (source "unknown"; planned as plastic, not stored in K)
+    unknown: list[str] = field(default_factory=list)
     format: str = RUN_FORMAT
     kb_policy: str = "confirm"                # trust, confirm or probe (docs/knowledge.md)
     kb_counts: dict[str, int] = field(default_factory=dict)   # objects trusted, confirmed, contradicted, probed

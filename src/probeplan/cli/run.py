@@ -1,6 +1,7 @@
 """Commands: ``probeplan run`` (the whole pipeline on one scene) and ``probeplan bench run`` (its speed).
 
-Exit codes of ``run``: 0 when the plan is valid, 1 when it is not, 2 for bad input, 4 when a stage
+Exit codes of ``run``: 0 when the plan is valid, 1 when it is not, 2 for bad input, 3 when the plan is valid
+but some object could not be probed (``unknown``, planned with the conservative assumption), 4 when a stage
 failed (run.json and the report are still written; see docs/run.md).
 """
 
@@ -28,6 +29,10 @@ LlmOption = Annotated[str, typer.Option(
                                   "or replay:FILE.")]
 
 
+#: ``run``'s exit code when the plan is valid but some object could not be probed (docs/run.md).
+EXIT_UNKNOWN = 3
+
+
 def _show(d: dict) -> None:
     from rich.console import Console
     from rich.table import Table
@@ -44,7 +49,8 @@ def _show(d: dict) -> None:
             status += " look-alike?" if o.get("kb_status") == "trusted" else " look-alike"
         table.add_row(o["name"], ", ".join(o["properties"]), o["source"], status)
     Console().print(table)
-    print(f"objects: {len(d['objects'])} ({d['probed']} probed, {d['known']} from the knowledge base {d['kb']})")
+    print(f"objects: {len(d['objects'])} ({d['probed']} probed, {d['known']} from the knowledge base {d['kb']}"
+          + (f", {len(d['unknown'])} unknown" if d.get("unknown") else "") + ")")
     if "kb_counts" in d:
         c, k = d["kb_counts"], d["kb_checks"]
         print(f"knowledge base (policy {d['kb_policy']}): {c['trusted']} trusted, {c['confirmed']} confirmed, "
@@ -110,6 +116,8 @@ def run_cmd(
     emit(result.to_dict(), as_json, _show)
     if not result.success:
         raise typer.Exit(1)
+    if result.unknown:
+        raise typer.Exit(EXIT_UNKNOWN)
 
 
 #: ``probeplan run``'s exit code when a stage failed (run.json and the report are written all the same).

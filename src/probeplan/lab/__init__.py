@@ -13,6 +13,8 @@ import os
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
 
-from .base import CameraModel, Lab, LabScene, ProbeFailed, ProbeRecord, ProbeTarget, SensingSeries, Views, labs  # noqa: E402
+from .base import (  # noqa: E402
+    CameraModel, Lab, LabScene, ProbeFailed, ProbeRecord, ProbeRefused, ProbeTarget, SensingSeries, Views, labs,
+)
 
-__all__ = ["Lab", "LabScene", "ProbeFailed", "ProbeRecord", "ProbeTarget", "SensingSeries", "Views", "CameraModel", "labs"]
+__all__ = ["Lab", "LabScene", "ProbeFailed", "ProbeRefused", "ProbeRecord", "ProbeTarget", "SensingSeries", "Views", "CameraModel", "labs"]

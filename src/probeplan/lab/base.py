@@ -27,6 +27,13 @@ class ProbeFailed(ProbeplanError):
     """
 
 
+class ProbeRefused(ProbeplanError):
+    """The lab will not probe this object at all: its spec is outside what the lab supports, or its model
+    cannot be built. Another attempt would be refused alike, so the property reasoner does not retry; the
+    object is reported ``unknown`` and the run goes on.
+    """
+
+
 #: The two views of the paper (Sec. 4.1.1, M = 2).
 VIEWS = ("top", "side")
 #: The three captures of a probe (Sec. 4.1.2): before the deforming action, during it, after recovery.
@@ -169,6 +176,7 @@ class ProbeRecord:
     wall_time_s: float
     table_height: float
     frames: list[ProbeFrame] = field(default_factory=list)
+    strength: float = 1.0                     # how firm the probe was, relative to the standard one (Lab.probe)
 
 
 @dataclass
@@ -201,11 +209,14 @@ class Lab(abc.ABC):
         """The same cameras looking at the empty table (taken once, as a real robot would)."""
 
     @abc.abstractmethod
-    def probe(self, target: ProbeTarget, action: ProbeAction) -> ProbeRecord:
+    def probe(self, target: ProbeTarget, action: ProbeAction, strength: float = 1.0) -> ProbeRecord:
         """Carry out ``action`` then recover on the object at ``target``, capturing before, during and after.
 
         Each call is a new attempt (a simulator draws it afresh); a probe that failed this time raises
-        :class:`ProbeFailed`.
+        :class:`ProbeFailed`. ``strength`` above 1 asks for a firmer probe, a larger deformation than the
+        standard one (the reasoner's second probe of an object it could not decide clearly): the acting
+        arm may exert ``strength`` times its usual force and a push goes ``strength`` times as deep. A lab
+        that cannot vary its probe may ignore it; the record says which strength was used.
         """
 
     def physics_warnings(self) -> list[str]:

@@ -123,14 +123,14 @@ class MujocoLab(Lab):
             raise ProbeplanError(f"no object at ({p[0]:.3f}, {p[1]:.3f}) on the table to probe")
         return best
 
-    def probe(self, target: ProbeTarget, action: ProbeAction) -> ProbeRecord:
+    def probe(self, target: ProbeTarget, action: ProbeAction, strength: float = 1.0) -> ProbeRecord:
         from .probing import run_probe
 
         index = self.object_at(target.position)
         self._probes += 1
         return run_probe(self.specs[index], target, ProbeAction(action), self.cfg,
                          seed=self.seed * 1000 + self._probes, label=target.label or self.specs[index].name,
-                         frames=self.frames_per_probe)
+                         frames=self.frames_per_probe, strength=strength)
 
     def physics_warnings(self) -> list[str]:
         from . import physics_log
@@ -144,15 +144,15 @@ class MujocoLab(Lab):
 
 
 def probe_spec(spec: ObjectSpec, action: ProbeAction, seed: int = 0, world: dict | None = None, label: str = "",
-               frames: int = 0) -> ProbeRecord:
+               frames: int = 0, strength: float = 1.0) -> ProbeRecord:
     """Probe one object on its own at the station, with a target measured from its spec (the ``probe`` command);
-    ``frames`` > 0 records that many frames of the probe."""
+    ``frames`` > 0 records that many frames of the probe, ``strength`` asks for a firmer probe (Lab.probe)."""
     from .probing import run_probe
 
     ex, ey, ez = spec.geometry.extents()
     target = ProbeTarget((0.0, 0.0), (ex, ey), ez, spec.dimension, label or spec.name)
     return run_probe(spec, target, ProbeAction(action), world if world is not None else world_config(),
-                     seed=seed, label=label or spec.name, frames=frames)
+                     seed=seed, label=label or spec.name, frames=frames, strength=strength)
 
 
 def scene_from_file(path: Path | str) -> LabScene:

@@ -32,8 +32,15 @@ A probe can fail and still be worth another try: the lab reports an unstable
 simulation, or the prober refuses a record in which the grippers did not hold
 the object well enough (both raise :class:`~probeplan.lab.base.ProbeFailed`).
 The reasoner then probes the object again, each time a new attempt, up to
-``retries`` more times; the failed attempts go into the evidence, and only when
-every attempt failed does the run stop with the last error.
+``retries`` more times; the failed attempts go into the evidence.
+
+An object that still could not be probed after every attempt, or that the lab
+refuses to probe at all (:class:`~probeplan.lab.base.ProbeRefused`: outside what
+it supports; not retried), is ``unknown``
+(source ``unknown``): the run goes on with the conservative assumption
+:data:`UNKNOWN_ASSUMPTION` (plastic: it is never bent, folded or pushed, and it
+goes into the bin only once a compressible object is there), a warning says so,
+and nothing about it enters K, so a later run probes it again.
 """
 
 from __future__ import annotations
@@ -46,17 +53,24 @@ from typing import Callable
 from ..images import save_png
 from ..knowledge import Entry, KbPolicy, KnowledgeBase, Match, Provenance
 from ..knowledge.signature import fingerprint, fingerprint_similarity, visual_signature
-from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, Views
+from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, ProbeRefused, Views
 from ..model import (
     ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task, possible_properties,
 )
 from .namers import Namer, NamedObject
 from .perception import DetectedObject, Perception, perceive
 from .probing import ProbeDecision, Prober
+from .probing.reprobe import decide_with_reprobe
 
 #: Where an object's properties came from in this run.
 SOURCE_KB = "kb"
 SOURCE_PROBED = "probed"
+SOURCE_UNKNOWN = "unknown"
+
+#: What the planner assumes about an object that could not be probed: the property whose rules are the
+#: strictest (rule 5: never bent, folded or pushed; rule 1: placed only after a compressible object), so a
+#: plan made with it does not act on the object in a way that could harm it, whatever it really is.
+UNKNOWN_ASSUMPTION = Property.PLASTIC
 
 #: What the knowledge base did for an object: used as stored, checked and agreed, checked and
 #: found a look-alike (decided afresh), or nothing (probed because unknown or under ``probe``).
@@ -100,8 +114,8 @@ class ReasonedObject:
     name: str
     detection: DetectedObject
     properties: frozenset[Property]
-    source: str                              # SOURCE_KB or SOURCE_PROBED
-    provenance: str                          # of the K entry: probed, manual or imported
+    source: str                              # SOURCE_KB, SOURCE_PROBED or SOURCE_UNKNOWN
+    provenance: str                          # of the K entry: probed, manual or imported ("" when unknown)
     evidence: dict
     probe: ProbeFiles | None = None          # only when probed in this run
     decision: ProbeDecision | None = None
@@ -199,6 +213,7 @@ class PropertyReasoner:
         # A second prober (a factory) that decides from the same record; where it disagrees with the
         # first, the run is warned (e.g. a language model's reading of the images against the measurement).
         self._cross_check = cross_check
+        self._other_records: list[ProbeRecord] = []     # the re-probe rule's probes not kept, of the last object
 
     @property
     def prober(self) -> Prober:
@@ -303,6 +318,8 @@ class PropertyReasoner:
         t0 = time.perf_counter()
         probe_before, decide_before = timings["probe"], timings["decide"]
         record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
+        if record is None or decision is None:
+            return self._unknown(obj, action, failed, i, n, reasoning)
         check_s = timings["probe"] - probe_before + timings["decide"] - decide_before
         self._refuse_impossible(decision, obj.name, dim)
         t = time.perf_counter()
@@ -356,7 +373,7 @@ class PropertyReasoner:
                 f"{dim.value} object cannot have (expected one of {', '.join(p.value for p in allowed)})")
 
     def _evidence(self, decision: ProbeDecision, action: ProbeAction, failed: list[dict],
-                  files: ProbeFiles | None) -> dict:
+                  files: ProbeFiles | None, others: list[ProbeFiles] | None = None) -> dict:
         evidence = {"method": decision.method or self.prober.name, "action": action.value,
                     "prober": decision.evidence, "attempts": len(failed) + 1}
         if failed:
@@ -364,6 +381,15 @@ class PropertyReasoner:
         if files is not None:
             evidence.update(images=files.to_dict()["images"], sensing=str(files.sensing),
                             sensing_summary=files.sensing_summary, media=files.to_dict()["media"])
+        reprobe = decision.evidence.get("reprobe") if isinstance(decision.evidence, dict) else None
+        if reprobe and files is not None:
+            # each probe's images next to its summary: the kept one's are the object's own, above
+            other = {r.strength: f for r, f in zip(self._other_records, others or [])}
+            for k, p in enumerate(reprobe["probes"]):
+                if k == reprobe["chosen"]:
+                    p["images"] = files.to_dict()["images"]
+                elif "error" not in p and p.get("strength") in other:
+                    p["images"] = other[p["strength"]].to_dict()["images"]
         return evidence
 
     def _probe_and_learn(self, lab: Lab, obj: NamedObject, i: int, n: int, reasoning: Reasoning,
@@ -374,13 +400,17 @@ class PropertyReasoner:
         # The name decides the action and what the target is called; the place comes from perception.
         target = replace(obj.detection.probe_target(), label=obj.name, dimension=dim)
         record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
+        if record is None or decision is None:
+            return self._unknown(obj, action, failed, i, n, reasoning)
         self._refuse_impossible(decision, obj.name, dim)
         self._compare(record, obj.name, decision, reasoning)
 
         t = time.perf_counter()
         files = save_probe(record, self.out_dir / "probes" / obj.name) if self.out_dir is not None else None
+        others = [save_probe(r, self.out_dir / "probes" / obj.name / f"strength_{r.strength:g}")
+                  for r in self._other_records] if self.out_dir is not None else []
         timings["save"] += time.perf_counter() - t
-        evidence = self._evidence(decision, action, failed, files)
+        evidence = self._evidence(decision, action, failed, files, others)
         measured = fingerprint(decision.property.value, decision.method or self.prober.name, action.value,
                                decision.evidence)
         t = time.perf_counter()
@@ -410,15 +440,46 @@ class PropertyReasoner:
                 f"{name}: {self.prober.name} decided {decision.property.value}, but the {self._cross_check.name} "
                 f"prober reads {other.property.value} from the same probe; the run uses {decision.property.value}")
 
+    def _unknown(self, obj: NamedObject, action: ProbeAction, failed: list[dict], i: int, n: int,
+                 reasoning: Reasoning) -> ReasonedObject:
+        """Every attempt failed: the object is ``unknown``, planned as :data:`UNKNOWN_ASSUMPTION`, not put in K."""
+        last = failed[-1]["error"]
+        reasoning.warnings.append(
+            f"{obj.name}: could not be probed ({len(failed)} attempt(s); last: {last}); its property is unknown, "
+            f"planned as {UNKNOWN_ASSUMPTION.word} (never bent, folded or pushed; placed after a compressible "
+            "object) and not stored in the knowledge base")
+        evidence = {"method": self.prober.name if isinstance(self._prober, Prober) else "", "action": action.value,
+                    "unknown": True, "assumed": UNKNOWN_ASSUMPTION.value,
+                    "attempts": len(failed), "failed_attempts": failed}
+        self.progress(f"{obj.name}: unknown (planned as {UNKNOWN_ASSUMPTION.word})", i + 1, n)
+        return ReasonedObject(obj.name, obj.detection, frozenset({UNKNOWN_ASSUMPTION}), SOURCE_UNKNOWN, "",
+                              evidence, kb_status=SOURCE_UNKNOWN)     # counted in none of the K statuses
+
     def _probe_until_decided(self, lab: Lab, target, action: ProbeAction, name: str, i: int, n: int,
-                             timings: dict[str, float]) -> tuple[ProbeRecord, ProbeDecision, list[dict]]:
+                             timings: dict[str, float]
+                             ) -> tuple[ProbeRecord | None, ProbeDecision | None, list[dict]]:
         """Probe and decide, again after a failed attempt (at most ``retries`` more times).
 
-        Returns the record and decision of the attempt that worked and, for each
-        one that failed before it, ``{attempt, stage: lab|prober, error}``.
+        Returns the record and decision of the attempt that worked (``None, None``
+        when every attempt failed) and, for each one that failed,
+        ``{attempt, stage: lab|prober, error}``.
         """
         failed: list[dict] = []
         attempts = self.retries + 1
+        again_s = [0.0]
+        self._other_records = []
+
+        def probe_again(strength: float) -> ProbeRecord:
+            """The re-probe rule's second, firmer probe of the same object (its time counts as probing)."""
+            self.progress(f"probing {name} again, {strength}× firmer (the decision was close)", i, n)
+            t0 = time.perf_counter()
+            try:
+                return lab.probe(target, action, strength=strength)
+            finally:
+                spent = time.perf_counter() - t0
+                timings["probe"] += spent
+                again_s[0] += spent
+
         for attempt in range(1, attempts + 1):
             again = f", attempt {attempt} of {attempts}" if attempt > 1 else ""
             self.progress(f"probing {name} ({action.value}{again})", i, n)
@@ -433,11 +494,16 @@ class PropertyReasoner:
                 self.progress(f"deciding {name} ({self.prober.name})", i, n)
                 t = time.perf_counter()
                 try:
-                    decision = self.prober.decide(record, name)
+                    kept = decide_with_reprobe(self.prober, record, name, probe_again)
                 finally:
-                    timings["decide"] += time.perf_counter() - t
+                    timings["decide"] += time.perf_counter() - t - again_s[0]
+                    again_s[0] = 0.0
             except ProbeFailed as e:
                 failed.append({"attempt": attempt, "stage": stage, "error": str(e)})
                 continue
-            return record, decision, failed
-        raise ProbeplanError(f"probing {name} failed {attempts} time(s); last: {failed[-1]['error']}")
+            except ProbeRefused as e:       # the lab will not probe it at all: another attempt cannot help
+                failed.append({"attempt": attempt, "stage": stage, "error": str(e), "refused": True})
+                break
+            self._other_records = [r for k, r in enumerate(kept.records) if k != kept.chosen]
+            return kept.record, kept.decision, failed
+        return None, None, failed

@@ -106,6 +106,9 @@ def _summary(run: RunResult) -> list[Block]:
     blocks: list[Block] = [
         Heading(1, title),
         Para(verdict, tone),
+        *([Para(f"Could not be probed, so their property is unknown: {', '.join(run.unknown)}. The plan treats "
+                "them as plastic (never bent, folded or pushed; placed once a compressible object is in the bin), "
+                "and they were not added to the knowledge base.", "bad")] if run.unknown else []),
         Para(f"{n} object{'s' if n != 1 else ''} on the table: {run.probed} probed by the robot in this run, "
              f"{run.known} already in the knowledge base. Instruction: “{scene.instruction}” "
              f"Total time {run.timings.get('total', 0):.1f} s; {run.llm_calls} language-model call"
@@ -225,6 +228,8 @@ def _source_words(o: dict) -> str:
                 + (" — possible look-alike" if kb.get("lookalike_warning") else ""))
     if o["source"] == "probed":
         return "probed in this run"
+    if o["source"] == "unknown":
+        return "unknown: could not be probed (planned with the conservative assumption; not stored)"
     return f"knowledge base ({o['provenance']})"
 
 
@@ -233,6 +238,10 @@ def _evidence_line(o: dict) -> str:
     method = ev.get("method", "")
     if o["source"] == "kb":
         return f"stored earlier{', decided by ' + method if method else ''}"
+    if o["source"] == "unknown":
+        failed = ev.get("failed_attempts") or [{}]
+        return (f"{ev.get('action', '')} failed {ev.get('attempts', len(failed))} time(s); last: "
+                f"{failed[-1].get('error', '')}")
     bits = [f"{ev.get('action', '')}, decided by {method}"]
     summary = ev.get("sensing_summary") or {}
     if "peak_force_n" in summary:
@@ -244,7 +253,7 @@ def _properties(run: RunResult) -> list[Block]:
     rows, tones = [], []
     for o in run.objects:
         rows.append([o["name"], _words(o["properties"]), _source_words(o), _evidence_line(o)])
-        tones.append(o["source"])
+        tones.append("bad" if o["source"] == "unknown" else o["source"])
     meanings = [f"`{p.value}`: {PROPERTY_MEANINGS[p]}" for p in Property]
     return [Heading(2, "2. Physical properties", "properties"),
             Para("Each object's property and where it came from. A probed object was acted on by the robot in this "
@@ -274,7 +283,20 @@ def _evidence_blocks(ev: dict) -> list[Block]:
     principal = prober.pop("principal_measure", None)
     path = _decision_path(prober.pop("branch", None) or [])
     measurements = prober.pop("measurements", None)
+    reprobe = prober.pop("reprobe", None)
     blocks: list[Block] = []
+    if isinstance(reprobe, dict) and reprobe.get("probes"):
+        kept = reprobe.get("chosen", 0)
+        blocks += [Para(f"The first probe's decision was close to a threshold ({reprobe.get('why', '')}), so the "
+                        "robot probed the object again with a larger deformation; the clearer of the two decided."),
+                   Table(["probe", "strength", "decided", "margin", "path", ""],
+                         [[str(k + 1), _fmt(q.get("strength")), q.get("property", "failed"), _fmt(q.get("margin")),
+                           q.get("summary") or q.get("error", ""), "kept" if k == kept else ""]
+                          for k, q in enumerate(reprobe["probes"])])]
+        for k, q in enumerate(reprobe["probes"]):
+            if k != kept and q.get("images"):
+                blocks.append(Details(f"probe {k + 1} (strength {_fmt(q.get('strength'))}), not kept",
+                                      [_probe_figures(q["images"], "side")]))
     if path is not None:
         blocks += [Para("The decision tree's path through this probe:"), path]
     if summary_text and path is None:
@@ -332,7 +354,8 @@ def _probes(run: RunResult) -> list[Block]:
     blocks: list[Block] = [Heading(2, "3. Probes", "probes")]
     probed = [o for o in run.objects if o["source"] == "probed" and o.get("kb_status") != "contradicted"]
     known = [o for o in run.objects if o["source"] == "kb"]
-    if not probed:
+    unknown = [o for o in run.objects if o["source"] == "unknown"]
+    if not probed and not unknown:
         blocks.append(Para("Nothing was probed: every object was already in the knowledge base."))
     for o in probed:
         ev = o["evidence"]
@@ -348,6 +371,15 @@ def _probes(run: RunResult) -> list[Block]:
         blocks += _evidence_blocks(ev)
         if ev.get("sensing"):
             blocks.append(Para(f"The robot's sensing over time (CSV, one row per sample): `{_rel(ev['sensing'], run)}`"))
+    for o in unknown:
+        ev = o["evidence"] or {}
+        blocks += [Heading(3, f"{o['name']}: {ev.get('action', '')} failed → unknown"),
+                   Para(f"Every attempt to probe it failed, so its property is unknown. The plan treats it as "
+                        f"{_words([ev.get('assumed', 'is_plastic')])} (never bent, folded or pushed; placed only once a "
+                        "compressible object is in the bin), and it was not added to the knowledge base.", "bad"),
+                   Table(["attempt", "stage", "error"],
+                         [[str(f.get("attempt", "")), f.get("stage", ""), f.get("error", "")]
+                          for f in ev.get("failed_attempts") or []])]
     blocks += _checks(run)
     if known:
         blocks += [Heading(3, "Known objects"),
