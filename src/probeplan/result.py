@@ -112,6 +112,7 @@ class RunResult:
     warnings: list[str]
     files: dict[str, str]
     out: str
+    execution: JSON | None = None             # with --execute: the plan carried out in the lab (run/execution.py)
     format: str = RUN_FORMAT
 
     _NESTED = {"scene": SceneInfo, "stages": StageChoices}
@@ -119,7 +120,7 @@ class RunResult:
     def to_dict(self) -> JSON:
         d: JSON = {"format": self.format}
         for f in fields(self):
-            if f.name == "format":
+            if f.name == "format" or (f.name == "execution" and self.execution is None):
                 continue
             value = getattr(self, f.name)
             if isinstance(value, ValidationSummary):

@@ -104,6 +104,8 @@ def run(options: RunOptions, progress: Progress | None = None,
     result = _result(options, scene, scene_source, kb_path, reasoning, outcome, usage, views, plan_files, timings)
     if chat is None and options.llm.strip() != "offline":
         result.warnings.append(f"--llm {options.llm} was given, but every stage ran offline")
+    if options.execute:
+        _execute(options, scene, reasoning, outcome, result, out, progress, lab_factory, timings)
     for w in result.warnings:
         progress.note(f"warning: {w}")
     with progress.stage("writing the report"):
@@ -123,6 +125,27 @@ def run(options: RunOptions, progress: Progress | None = None,
     except OSError as e:
         raise ProbeplanError(f"cannot write {out / 'run.json'}: {e.strerror or e}") from None
     return result
+
+
+def _execute(options: RunOptions, scene: LabScene, reasoning: Reasoning, outcome: PlanningOutcome, result: RunResult,
+             out: Path, progress: Progress, lab_factory, timings: dict) -> None:
+    """``--execute``: carry a valid plan out in the lab; the run JSON gains its ``execution`` section."""
+    from ..lab import labs
+    from ..model import Step
+    from .execution import execute
+
+    if not outcome.loop.success:
+        result.execution = {"success": False, "skipped": "the plan is not valid, so it was not executed"}
+        return
+    steps = [Step.parse(s) for s in outcome.final.result.steps]
+    targets = {o.name: o.detection.probe_target() for o in reasoning.objects}
+    t = time.perf_counter()
+    with progress.stage(f"executing the plan in the lab ({len(steps)} steps)"):
+        section = execute(lab_factory or (lambda: labs.create(options.lab)), scene, options.seed, steps, targets, out,
+                          frames=options.video)
+    timings["execute"] = time.perf_counter() - t
+    result.execution = section
+    result.files.update({f"execution_{k}": v for k, v in section["files"].items()})
 
 
 def _rounded(timings: dict[str, float]) -> dict[str, float]:
