@@ -118,6 +118,7 @@ class RunResult:
     error: str | None = None                  # its one-line error
     #: names of the objects that could not be probed (source "unknown"; planned as plastic, not stored in K)
     unknown: list[str] = field(default_factory=list)
+    execution: JSON | None = None             # with --execute: the plan carried out in the lab (run/execution.py)
     format: str = RUN_FORMAT
     kb_policy: str = "confirm"                # trust, confirm or probe (docs/knowledge.md)
     kb_counts: dict[str, int] = field(default_factory=dict)   # objects trusted, confirmed, contradicted, probed
@@ -129,7 +130,7 @@ class RunResult:
     def to_dict(self) -> JSON:
         d: JSON = {"format": self.format}
         for f in fields(self):
-            if f.name == "format":
+            if f.name == "format" or (f.name == "execution" and self.execution is None):
                 continue
             value = getattr(self, f.name)
             if isinstance(value, ValidationSummary):

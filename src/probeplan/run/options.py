@@ -56,6 +56,8 @@ class RunOptions:
         from ..knowledge import resolve_policy
 
         return resolve_policy(self.kb_policy)
+    execute: bool = False                # carry a valid plan out in the lab (run/execution.py)
+    video: bool = True                   # ... and film it
 
     def model_stages(self) -> list[str]:
         """The stage flags that ask for a language model, as the user would type them."""
