@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import os
+from pathlib import Path
 
 import pytest
 
@@ -239,3 +240,17 @@ def test_the_verdict_fd_and_stdout_forgeries_do_not_change_the_verdict():
 
     judged = judge_trace(run.output.splitlines(), TrustedWorld.from_task(dataset.instance_task(15)))
     assert not judged.plan_valid and not judged.goal_reached and judged.plan == []
+
+
+def test_without_bubblewrap_the_fallback_is_used_and_said(monkeypatch, tmp_path):
+    from probeplan.validation import sandbox
+
+    monkeypatch.setenv("PATH", str(tmp_path))          # no bwrap to be found
+    sandbox.os_sandbox.cache_clear()
+    try:
+        v = validate_script((Path(__file__).parent / "fixtures" / "scripts" / "paper_c1_instance15.py").read_text())
+    finally:
+        sandbox.os_sandbox.cache_clear()
+    assert v.success, v.exe
+    assert v.isolation["os_sandbox"] == "none: bubblewrap (bwrap) is not installed"
+    assert v.isolation["seccomp"] == "none: needs bubblewrap" and "network" in v.isolation

@@ -176,3 +176,13 @@ def test_a_world_from_the_scripts_literals_uses_defaults_and_positional_fields()
     v = validate_script("print('pick a')\n")
     assert not v.success and v.goal_details == ["the script declares no objects (literal Object(...) calls) "
                                                 "to judge its plan against"]
+
+
+def test_objects_declared_in_a_list_are_the_scripts_world():
+    import ast as _ast
+
+    from probeplan.validation import world_from_script
+
+    source = SMALL.replace('a = Object(0, "red_3D_cuboid", False)\nb = Object(1, "black_1D_line", False)\n',
+                           'objs = [Object(0, "red_3D_cuboid", False), Object(1, "black_1D_line", False)]\n')
+    assert set(world_from_script(_ast.parse(source)).properties) == {"red_3D_cuboid", "black_1D_line"}

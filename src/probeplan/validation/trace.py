@@ -214,7 +214,7 @@ def _constant(node: ast.AST):
 def world_from_script(tree: ast.Module, goal: GoalTable | None = None) -> TrustedWorld:
     """The objects and properties a script declares, read from its syntax tree without running it.
 
-    Only literal ``Object(...)`` calls in top-level statements count (positional arguments are
+    Only literal ``Object(...)`` calls in top-level statements count (alone, or in a list or tuple) (positional arguments are
     matched to the fields of the script's ``class Object``; a field's literal default
     applies when an argument is left out). The initial state itself is the task's:
     every object starts out of the bin, untouched, with the hand empty.
@@ -233,8 +233,12 @@ def world_from_script(tree: ast.Module, goal: GoalTable | None = None) -> Truste
                             pass
     objects: dict[str, frozenset[Property]] = {}
     props = {p.value: p for p in Property}
+    calls = []
     for statement in tree.body:
-        node = statement.value if isinstance(statement, (ast.Assign, ast.Expr)) else None
+        value = statement.value if isinstance(statement, (ast.Assign, ast.AnnAssign, ast.Expr)) else None
+        # objectN = Object(...), or a list / tuple of such calls (objects = [Object(...), ...])
+        calls += [value] if isinstance(value, ast.Call) else list(value.elts) if isinstance(value, (ast.List, ast.Tuple)) else []
+    for node in calls:
         if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "Object"):
             continue
         values = dict(defaults)
