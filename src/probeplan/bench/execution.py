@@ -101,7 +101,7 @@ def run_case(case: Case) -> dict:
     """One execution (in a worker process): lay the instance out, perceive, execute, measure."""
     from ..lab import labs
     from ..lab.simulator import instance_scene
-    from ..run.execution import perceive_targets
+    from ..reasoner.perception import perceive_targets
 
     t0 = time.perf_counter()
     steps = [Step.parse(s) for s in case.steps]

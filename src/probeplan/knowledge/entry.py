@@ -91,7 +91,7 @@ def _parse_variant(value: Any) -> int | None:
     return int(value)
 
 
-def _parse_checks(value: Any) -> list:
+def _parse_checks(value: Any) -> list[Any]:
     if value is None:
         return []
     if not isinstance(value, (list, tuple)) or not all(isinstance(c, Mapping) for c in value):
@@ -122,8 +122,8 @@ class Entry:
     created_at: str | None = None
     updated_at: str | None = None
     variant: int | None = None
-    signature: dict = field(default_factory=dict)
-    checks: list = field(default_factory=list)
+    signature: dict[str, Any] = field(default_factory=dict)
+    checks: list[Any] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__  # frozen: normalise once, here
@@ -179,8 +179,8 @@ class Entry:
             created_at=data.get("created_at"),
             updated_at=data.get("updated_at"),
             variant=data.get("variant"),
-            signature=data.get("signature"),
-            checks=data.get("checks"),
+            signature=data.get("signature") or {},
+            checks=data.get("checks") or [],
         )
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import sqlite3
-from typing import Callable, Union
+from typing import Any, Callable, Union
 
 from ..model import ProbeplanError
 from .signature import fingerprint
@@ -36,7 +36,7 @@ _VARIANTS_TABLE = """
 """
 
 
-def signature_from_evidence(properties: list[str], evidence: dict) -> dict:
+def signature_from_evidence(properties: list[str], evidence: dict[str, Any]) -> dict[str, Any]:
     """The signature an entry written before signatures existed can still give: its probe's fingerprint."""
     prober = evidence.get("prober") if isinstance(evidence, dict) else None
     if len(properties) != 1 or not isinstance(prober, dict):

@@ -45,14 +45,14 @@ def _num(v: Any) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def visual_signature(length: float, width: float, height: float, colour: str, rgb: Any) -> dict:
+def visual_signature(length: float, width: float, height: float, colour: str, rgb: Any) -> dict[str, Any]:
     """The size and colour part of a signature, from perception's measurements."""
     return {"size": {"length_m": round(float(length), 4), "width_m": round(float(width), 4),
                      "height_m": round(float(height), 4)},
             "colour": {"name": str(colour), "rgb": [round(float(c), 1) for c in rgb]}}
 
 
-def fingerprint(property_value: str, method: str, action: str, prober_evidence: Mapping | None) -> dict:
+def fingerprint(property_value: str, method: str, action: str, prober_evidence: Mapping[str, Any] | None) -> dict[str, Any]:
     """The mechanical fingerprint of one decision.
 
     ``prober_evidence`` is the decision's evidence as the prober gave it: its
@@ -65,7 +65,7 @@ def fingerprint(property_value: str, method: str, action: str, prober_evidence: 
     measurements = ev.get("measurements")
     measures = ({k: _num(v) for k, v in measurements.items() if _num(v) is not None}
                 if isinstance(measurements, Mapping) else {})
-    decisive: dict[str, dict] = {}
+    decisive: dict[str, dict[str, Any]] = {}
     branch = ev.get("branch")
     for node in branch if isinstance(branch, list) else []:
         if not isinstance(node, Mapping):
@@ -77,7 +77,7 @@ def fingerprint(property_value: str, method: str, action: str, prober_evidence: 
             "decisive": decisive}
 
 
-def visual_similarity(observed: Mapping | None, stored: Mapping | None) -> float | None:
+def visual_similarity(observed: Mapping[str, Any] | None, stored: Mapping[str, Any] | None) -> float | None:
     """How alike two signatures' size and colour are, in [0, 1]; None when there is nothing to compare."""
     parts: list[float] = []
     a, b = (observed or {}).get("size") or {}, (stored or {}).get("size") or {}
@@ -100,7 +100,7 @@ def visual_similarity(observed: Mapping | None, stored: Mapping | None) -> float
     return round(min(parts), 3)   # one part that does not fit is enough for the whole not to fit
 
 
-def fingerprint_similarity(a: Mapping | None, b: Mapping | None) -> float | None:
+def fingerprint_similarity(a: Mapping[str, Any] | None, b: Mapping[str, Any] | None) -> float | None:
     """How alike two mechanical fingerprints are, in [0, 1]; None when either is missing."""
     if not a or not b or "property" not in a or "property" not in b:
         return None

@@ -121,7 +121,7 @@ class KnowledgeBase:
             rows = self._db.execute(f"SELECT {_COLUMNS} FROM variants WHERE name = ? {_ORDER}", (key,)).fetchall()
         return [_entry(r) for r in rows]
 
-    def lookup(self, name: str, signature: Mapping | None = None) -> Match | None:
+    def lookup(self, name: str, signature: Mapping[str, Any] | None = None) -> Match | None:
         """The variant of ``name`` that best matches the measured ``signature``, with its similarity; None if unknown.
 
         Variants are ranked by visual similarity (those without a signature
@@ -217,7 +217,7 @@ class KnowledgeBase:
                          _row(replace(entry, variant=number), created_at=now, updated_at=now))
             return self._read(conn, entry.name, number), True
 
-    def confirm(self, name: str, variant: int, check: Mapping, signature: Mapping | None = None) -> Entry:
+    def confirm(self, name: str, variant: int, check: Mapping[str, Any], signature: Mapping[str, Any] | None = None) -> Entry:
         """Record a check that agreed with variant ``variant`` of ``name`` (its latest :data:`MAX_CHECKS` are kept).
 
         Parts of ``signature`` (size, colour, fingerprint) the variant lacks — an
@@ -375,7 +375,7 @@ def parse_export(data: Any) -> list[Entry]:
     return entries
 
 
-def _row(entry: Entry, created_at: str, updated_at: str) -> tuple[str, ...]:
+def _row(entry: Entry, created_at: str, updated_at: str) -> tuple[Any, ...]:
     return (entry.name, entry.variant, json.dumps(sorted(p.value for p in entry.properties)),
             entry.provenance.value, json.dumps(entry.evidence, sort_keys=True),
             json.dumps(entry.signature, sort_keys=True), json.dumps(entry.checks, sort_keys=True),

@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -113,7 +113,7 @@ class Executor:
         import mujoco
 
         from .render import ModelRenderer
-        from .simulator import compile_model
+        from .mjcf import compile_model
 
         self.cfg, self.specs, self.seed = cfg, specs, seed
         self.ex = cfg["execution"]
@@ -859,7 +859,7 @@ class Executor:
                     o.pending_shape = step.action.value
                     deferred[o.name] = len(outcomes)
                     outcomes.append(StepOutcome(k + 1, label, 0, True, seen="deferred",
-                                                note=f"carried out just before the object's pick (the grippers are needed first)"))
+                                                note="carried out just before the object's pick (the grippers are needed first)"))
                 continue
             if step.action is Primitive.PICK:
                 if o.pending_shape:

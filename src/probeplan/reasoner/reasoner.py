@@ -315,7 +315,6 @@ class PropertyReasoner:
         action = ProbeAction.for_dimension(dim)
         target = replace(obj.detection.probe_target(), label=obj.name, dimension=dim)
         self.progress(f"checking {obj.name} against {entry.label}", i, n)
-        t0 = time.perf_counter()
         probe_before, decide_before = timings["probe"], timings["decide"]
         record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
         if record is None or decision is None:

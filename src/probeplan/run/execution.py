@@ -21,6 +21,7 @@ from ..fileio import write_atomically
 from ..images import save_png
 from ..lab.base import ExecutionRecord, Lab, LabScene, ProbeTarget
 from ..model import Dimension, Primitive, ProbeplanError, Step
+from ..reasoner.perception import perceive_targets  # noqa: F401  (re-exported for the execute command)
 
 #: The film's frame rate on playback; the lab records one frame per ``execution.video.interval`` simulated.
 PLAYBACK_FPS = 10
@@ -94,14 +95,6 @@ def targets_from_detections(detections: list[dict], names: dict[int, str] | None
                                 Dimension(det["dimension"]), name, fp.get("length"), fp.get("width"),
                                 det.get("orientation"))
     return out
-
-
-def perceive_targets(lab: Lab) -> dict[str, ProbeTarget]:
-    """Find and name the objects on the laid-out table (offline perception): name → where to act."""
-    from ..reasoner.perception import perceive
-
-    p = perceive(lab.capture(), lab.capture_background())
-    return {o.name: o.probe_target() for o in p.objects}
 
 
 def read_run(run_dir: Path) -> dict:

@@ -12,10 +12,10 @@ from .colors import Palette, default_palette
 from .detect import DetectedObject, PerceptionParams, detect
 from .evaluate import ObjectScore, SceneScore, evaluate_in_lab, score_scene, summarise
 from .naming import Footprint, Measurements, dimension_and_shape
-from .perceive import Perception, perceive
+from .perceive import Perception, perceive, perceive_targets
 
 __all__ = [
     "ANNOTATION_VARIANTS", "DetectedObject", "Footprint", "Measurements", "ObjectScore", "Palette", "Perception",
     "PerceptionParams", "SceneScore", "default_palette", "detect", "dimension_and_shape", "evaluate_in_lab", "knn_edges",
-    "parse_variant", "perceive", "score_scene", "summarise",
+    "parse_variant", "perceive", "perceive_targets", "score_scene", "summarise",
 ]

@@ -99,7 +99,7 @@ def place_labels(boxes: Sequence[tuple[int, int, int, int]], sizes: Sequence[tup
         x0, y0, x1, y1 = boxes[i]
         w, h = sizes[i]
 
-        def fit(x: int, y: int) -> tuple[int, int, int, int]:
+        def fit(x: int, y: int, w: int = w, h: int = h) -> tuple[int, int, int, int]:
             return (min(max(0, x), max(0, width - w)), min(max(0, y), max(0, height - h)), w, h)
 
         wanted = [(x0, y0 - h), (x0, y1), (x1 - w, y0 - h), (x1 - w, y1)]

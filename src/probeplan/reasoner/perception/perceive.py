@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ...lab.base import Views
+from ...lab.base import Lab, ProbeTarget, Views
 from ...model import SceneObject, disambiguate
 from . import annotate
 from .colors import Palette
@@ -76,3 +76,9 @@ def perceive(views: Views, background: Views, params: PerceptionParams | None = 
     for o, name in zip(objects, disambiguate(o.name for o in objects)):
         o.name = name
     return Perception(objects, views, time.perf_counter() - t0)
+
+
+def perceive_targets(lab: Lab) -> dict[str, ProbeTarget]:
+    """Find and name the objects on the laid-out table (offline perception): name → where to act."""
+    p = perceive(lab.capture(), lab.capture_background())
+    return {o.name: o.probe_target() for o in p.objects}
