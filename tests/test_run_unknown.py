@@ -21,7 +21,7 @@ ERROR = f"simulation of {UNPROBEABLE} became unstable during bend at t=0.02 s: a
 class UnprobeableLab(Lab):
     """The MuJoCo lab, except that every probe of one object fails as an unstable simulation does."""
 
-    real = labs._factories["mujoco"]
+    real = labs.factory("mujoco")
     probes: list[str] = []
 
     def __init__(self, **kwargs) -> None:
