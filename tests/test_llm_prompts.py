@@ -90,7 +90,7 @@ def test_worked_examples_are_answers_the_parsers_accept():
     plan = check_plan_block(extract_python(_example("task_plan.plan"), wants=("__main__",)))
     assert "action.push(object0, box)" in plan
     # the pick example is a single method: it must wrap into the skeleton only when all five are there
-    with pytest.raises(Exception, match="no class Action"):
+    with pytest.raises(Exception, match=r"lacks the method\(s\) place, bend, fold, push"):
         check_action_class(extract_python(_example("actions.code"), wants=("def pick",)))
 
 

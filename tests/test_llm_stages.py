@@ -251,7 +251,7 @@ def test_structural_faults_are_corrected(tmp_path):
     obj_src = generate_predicates(m, objs)
     assert "lacks the field(s) is_compressible" in m.calls[-1][1][-1].text
     act_src = generate_actions(m, obj_src, objs)
-    assert "class Action lacks the method(s)" in m.calls[-1][1][-1].text
+    assert "Action.pick must take (self, obj, box)" in m.calls[-1][1][-1].text
     assert act_src.startswith(ACTION_SKELETON.splitlines()[0]) and "    def push(self, obj, box):" in act_src
     init = initial_state(m, objs, obj_src)
     assert "must have is_plastic=True" in m.calls[-1][1][-1].text

@@ -300,6 +300,24 @@ def test_llm_namer_ties_the_models_names_to_the_right_detections(tmp_path):
         namers.create("llm", model=None)
 
 
+def test_llm_namer_warns_on_every_disagreement_and_keeps_the_measured_geometry():
+    dets = [_Det(6, "white", "3D", "cylinder"), _Det(1, "white", "3D", "cuboid"), _Det(2, "beige", "1D", "line"),
+            _Det(3, "white", "3D", "cylinder")]
+    names = ["transparent_3D_cuboid", "white_3D_cuboid", "brown_1D_line", "white_2D_circle"]
+    used, warnings = LLMNamer(object())._reconcile(names, dets)
+    # shape (and colour) wrong: measured name; colour only: the model's word; dimension wrong: measured, renumbered
+    assert used == ["white_3D_cylinder", "white_3D_cuboid", "brown_1D_line", "white_3D_cylinder_2"]
+    assert len(warnings) == 3
+    assert "detection 6 transparent_3D_cuboid" in warnings[0] and "shape cuboid vs cylinder" in warnings[0] \
+        and "colour transparent vs white" in warnings[0] and warnings[0].endswith("the run uses white_3D_cylinder")
+    assert "colour brown vs beige" in warnings[1] and warnings[1].endswith("the run keeps brown_1D_line")
+    assert "dimension 2D vs 3D" in warnings[2]
+    kept, kept_warnings = LLMNamer(object(), prefer="model")._reconcile(names, dets)
+    assert kept == names and len(kept_warnings) == 3
+    with pytest.raises(ProbeplanError, match="unknown naming preference"):
+        LLMNamer(object(), prefer="both")
+
+
 # ---------------------------------------------------------------------------------------------- probers
 
 def _record(action: ProbeAction, dimension: Dimension) -> ProbeRecord:

@@ -183,7 +183,7 @@ def llm_named_objects(trial: Trial, capture: SceneCapture) -> tuple[list[_Named]
 
     model = chat_model(trial)
     try:
-        namer = namers.create("llm", model=model, variant="bb+graph")
+        namer = namers.create("llm", model=model, variant="bb+graph", prefer="model")
         named = namer.name_objects(capture.perception)
         return [_Named(n.name, tuple(n.detection.position)) for n in named], namer.details()
     finally:

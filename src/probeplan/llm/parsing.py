@@ -268,19 +268,58 @@ def parse_goal_table(text: str, names: Sequence[str]) -> Table:
 # ---------------------------------------------------------------------------------------------------- Python
 
 _FENCE_OPEN = re.compile(r"^\s*(```+|~~~+)\s*([A-Za-z0-9_+-]*)\s*$")
+#: GPT-4o sometimes opens (and very often closes) a block with Python's triple quotes: ``'''python`` … ``'''``.
+_QUOTE_FENCE = re.compile(r"^('''|\"\"\")\s*([A-Za-z0-9_+-]*)\s*$")
 _CODE_START = re.compile(r"^(from |import |@dataclass|class |def |if __name__|object\d+\s*=|\w+\s*=\s*\w+\()")
+_INDENTED_CODE = re.compile(r"^\s+(def |class |@|if __name__)")
+
+
+def _closes(line: str, fence: str) -> bool:
+    """Whether ``line`` ends a block opened with ``fence``: the same backtick or tilde fence, or (for any
+    fence) a triple quote alone at the start of the line, as GPT-4o closes its blocks (an indented one
+    is a docstring)."""
+    s = line.strip()
+    if fence[0] in "`~" and s.startswith(fence) and s.strip(fence[0]) == "":
+        return True
+    m = _QUOTE_FENCE.match(line)
+    return bool(m) and not m.group(2)
+
+
+def _opens(lines: list[str], i: int) -> tuple[str, str] | None:
+    """(fence, language) when line ``i`` opens a block: a backtick or tilde fence, ``'''python``, or a
+    lone ``'''`` followed by code."""
+    m = _FENCE_OPEN.match(lines[i])
+    if m:
+        return m.group(1)[:3], m.group(2).lower()
+    m = _QUOTE_FENCE.match(lines[i].strip())
+    if m and not lines[i][:1].isspace():
+        if m.group(2):
+            return m.group(1), m.group(2).lower()
+        following = next((x for x in lines[i + 1:] if x.strip()), "")
+        if _CODE_START.match(following) or _INDENTED_CODE.match(following):
+            return m.group(1), ""
+    return None
 
 
 def code_blocks(text: str) -> list[tuple[str, str]]:
-    """(language, code) of each fenced block; an unterminated fence runs to the end of the text."""
-    blocks, lang, buf, fence = [], None, [], ""
-    for line in text.splitlines():
+    """(language, code) of each fenced block; an unterminated fence runs to the end of the text.
+
+    Fences are backticks or tildes, or triple quotes (``'''python`` … ``'''``); a block opened
+    with backticks may be closed with ``'''``, as GPT-4o often does.
+    """
+    blocks: list[tuple[str, str]] = []
+    lang: str | None = None
+    buf: list[str] = []
+    fence = ""
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
         if lang is None:
-            m = _FENCE_OPEN.match(line)
-            if m:
-                lang, fence, buf = m.group(2).lower(), m.group(1)[:3], []
+            opened = _opens(lines, i)
+            if opened:
+                fence, lang = opened
+                buf = []
             continue
-        if line.strip().startswith(fence) and line.strip().strip(fence[0]) == "":
+        if _closes(line, fence):
             blocks.append((lang, "\n".join(buf)))
             lang = None
             continue
@@ -290,10 +329,20 @@ def code_blocks(text: str) -> list[tuple[str, str]]:
     return blocks
 
 
+def _strip_quote_lines(code: str) -> str:
+    """Drop lone triple-quote lines at the start and end of ``code`` (stray openers and closers)."""
+    lines = code.strip("\n").splitlines()
+    while lines and (not lines[0].strip() or _QUOTE_FENCE.match(lines[0].strip())):
+        lines.pop(0)
+    while lines and (not lines[-1].strip() or _QUOTE_FENCE.match(lines[-1].strip())):
+        lines.pop()
+    return "\n".join(lines)
+
+
 def _trimmed_to_parse(code: str) -> tuple[str, SyntaxError | None]:
     """``code`` dedented; if it does not parse, the longest prefix that does (cutting a stray ``'''``
     closer or prose after the code)."""
-    code = textwrap.dedent(code).strip("\n")
+    code = textwrap.dedent(_strip_quote_lines(code)).strip("\n")
     try:
         ast.parse(code)
         return code, None
@@ -303,7 +352,7 @@ def _trimmed_to_parse(code: str) -> tuple[str, SyntaxError | None]:
     for cut in range(len(lines) - 1, 0, -1):
         if not _is_cut_point(lines[cut]):
             continue
-        candidate = "\n".join(lines[:cut]).rstrip()
+        candidate = textwrap.dedent("\n".join(lines[:cut])).rstrip()
         try:
             tree = ast.parse(candidate)
         except SyntaxError:

@@ -24,7 +24,7 @@ from typing import Sequence
 from ..domain.python_render import ACTION_CLASS_HEADER
 from ..instance.describe import INIT_HEADER
 from ..model import Primitive, Property, SceneObject
-from .parsing import ParseFailure, main_block, source_of
+from .parsing import ParseFailure, main_block, normalize_name, source_of
 
 BASE_FIELDS = ("index", "name", "color", "shape", "object_type", "in_bin")
 ACTION_METHODS = tuple(p.value for p in Primitive)
@@ -93,31 +93,57 @@ def check_object_classes(code: str, objects: Sequence[SceneObject]) -> str:
     return "from dataclasses import dataclass\n\n\n" + "\n\n\n".join(kept)
 
 
+def action_methods(code: str) -> dict[str, str]:
+    """The methods an action-generator answer defines, name → source (dedented, as at module level).
+
+    The answer may be a whole ``class Action`` or methods alone, as GPT-4o writes them when asked for one
+    method at a time (``def pick`` indented as inside the class). Every primitive method it defines must
+    take ``(self, obj, box)``.
+    """
+    tree = _parse(code, "Action class")
+    cls = _class(tree, "Action")
+    body = cls.body if cls is not None else tree.body
+    methods = {n.name: textwrap.dedent(source_of(code, n)) for n in body if isinstance(n, ast.FunctionDef)}
+    if not methods:
+        raise ParseFailure("there is no class Action and no method of it (def pick(self, obj, box): ...)")
+    for n in body:
+        if isinstance(n, ast.FunctionDef) and n.name in ACTION_METHODS:
+            args = [a.arg for a in n.args.args]
+            if len(args) != 3 or args[0] != "self":
+                raise ParseFailure(f"Action.{n.name} must take (self, obj, box), not ({', '.join(args)})")
+    return methods
+
+
+def missing_action_methods(methods: dict[str, str]) -> list[str]:
+    """The primitive methods still to be written, in the order of the primitives."""
+    return [m for m in ACTION_METHODS if m not in methods]
+
+
+def merge_action_class(methods: dict[str, str]) -> str:
+    """Class Action from its methods: the skeleton's helpers where the answers gave none, then the answers'
+    own helpers and the primitives in their order, then anything else the model defined."""
+    skeleton = action_methods(ACTION_SKELETON)
+    helpers = {h: methods.get(h, skeleton[h]) for h in ACTION_HELPERS}
+    rest = [m for m in methods if m not in ACTION_HELPERS and m not in ACTION_METHODS]
+    ordered = [*helpers.values(), *(methods[m] for m in ACTION_METHODS if m in methods), *(methods[m] for m in rest)]
+    doc = ast.get_docstring(_class(_parse(ACTION_SKELETON, "skeleton"), "Action")) or ""
+    head = "class Action:\n" + (f'    """{doc}"""\n\n' if doc else "")
+    return head + "\n\n".join(textwrap.indent(m, "    ") for m in ordered) + "\n"
+
+
 def check_action_class(code: str) -> str:
     """The action generator's answer: class Action with the skeleton and the five primitive methods.
 
     A model that answers with the methods only gets them wrapped into the skeleton.
     """
-    tree = _parse(code, "Action class")
-    cls = _class(tree, "Action")
-    if cls is None:
-        methods = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
-        if not all(m in methods for m in ACTION_METHODS):
-            raise ParseFailure("there is no class Action with the methods " + ", ".join(ACTION_METHODS))
-        body = "\n\n".join(textwrap.indent(source_of(code, methods[m]), "    ") for m in ACTION_METHODS)
-        code = ACTION_SKELETON + "\n" + body
-        tree = _parse(code, "Action class")
-        cls = _class(tree, "Action")
-    assert cls is not None
-    defined = {n.name: n for n in cls.body if isinstance(n, ast.FunctionDef)}
-    missing = [m for m in (*ACTION_HELPERS, *ACTION_METHODS) if m not in defined]
+    methods = action_methods(code)
+    missing = missing_action_methods(methods)
     if missing:
         raise ParseFailure(f"class Action lacks the method(s) {', '.join(missing)}")
-    for m in ACTION_METHODS:
-        args = [a.arg for a in defined[m].args.args]
-        if len(args) != 3 or args[0] != "self":
-            raise ParseFailure(f"Action.{m} must take (self, obj, box), not ({', '.join(args)})")
-    return source_of(code, cls)
+    cls = _class(_parse(code, "Action class"), "Action")
+    if cls is not None and all(h in methods for h in ACTION_HELPERS):
+        return source_of(code, cls)
+    return merge_action_class(methods).rstrip("\n")
 
 
 def _kwargs(call: ast.Call) -> dict[str, object]:
@@ -128,37 +154,68 @@ def _kwargs(call: ast.Call) -> dict[str, object]:
     return out
 
 
+def _scene_name(written: str, names: Sequence[str]) -> str:
+    """The scene's name for the name an answer wrote: itself, or its normalised form (``Red_3d_Cuboid``)."""
+    if written in names:
+        return written
+    try:
+        normal = normalize_name(written)
+    except ParseFailure:
+        return written
+    return normal if normal in names else written
+
+
 def check_instantiations(code: str, objects: Sequence[SceneObject], schema: ObjectSchema) -> str:
-    """The initial-state answer: one ``objectN = Object(...)`` per object, every required field given,
-    the object's properties True and the others False. Returns only the instantiations."""
+    """The initial-state answer: one ``Object(...)`` per scene object, identified by its ``name=``
+    whatever the variable or the order; only fields the Object class has; every required field given;
+    out of the bin; the object's properties True and the others False. Returns only the instantiations.
+    """
     tree = _parse(code, "initial state")
     found: dict[str, tuple[str, dict]] = {}
+    variables: dict[str, str] = {}
     kept = []
+    names = [o.name for o in objects]
+    unknown_fields: dict[str, list[str]] = {}
     for node in tree.body:
         if not (isinstance(node, ast.Assign) and isinstance(node.value, ast.Call)
                 and getattr(node.value.func, "id", None) == "Object"):
             continue  # classes, imports, a Box or an Action the model added: the script has its own
         if len(node.targets) != 1 or not isinstance(node.targets[0], ast.Name):
             raise ParseFailure("assign each Object to one variable, e.g. object0 = Object(...)")
+        var = node.targets[0].id
         if node.value.args:
             raise ParseFailure("give every field of Object as a keyword argument (index=..., name=..., ...)")
         kw = _kwargs(node.value)
-        name = str(kw.get("name", ""))
+        if not isinstance(kw.get("name"), str) or not kw["name"]:
+            raise ParseFailure(f"{var} has no name=...; every Object needs the object's name, so it can be told apart")
+        name = _scene_name(str(kw["name"]), names)
         if name in found:
-            raise ParseFailure(f"{name} is instantiated twice")
-        found[name] = (node.targets[0].id, kw)
+            raise ParseFailure(f"{name} is instantiated twice ({found[name][0]} and {var}); "
+                               "write exactly one Object per object")
+        if var in variables:
+            raise ParseFailure(f"the variable {var} is used for both {variables[var]} and {name}; "
+                               "give every object its own variable")
+        for f in kw:
+            if f not in schema.fields:
+                unknown_fields.setdefault(f, []).append(var)
+        found[name], variables[var] = (var, kw), name
         kept.append(source_of(code, node))
-    names = [o.name for o in objects]
     missing = [n for n in names if n not in found]
     extra = [n for n in found if n not in names]
-    if missing or extra:
-        parts = ([f"no instance for {', '.join(missing)}"] if missing else []) + \
-                ([f"unknown object(s) {', '.join(extra)}"] if extra else [])
-        raise ParseFailure("; ".join(parts))
-    for i, o in enumerate(objects):
+    problems = []
+    if extra:
+        problems.append(f"it names object(s) that are not in the scene: {', '.join(extra)} "
+                        f"(the scene holds {', '.join(names)})")
+    if missing:
+        problems.append(f"no instance for {', '.join(missing)}")
+    if unknown_fields:
+        problems.append("class Object has no field " + ", ".join(
+            f"{f} (given for {', '.join(v)})" for f, v in unknown_fields.items())
+            + f"; its fields are {', '.join(schema.fields)}")
+    if problems:
+        raise ParseFailure("; ".join(problems))
+    for o in objects:
         var, kw = found[o.name]
-        if var != f"object{i}":
-            raise ParseFailure(f"{o.name} must be object{i} (the order of the list), not {var}")
         absent = [f for f in schema.required if f not in kw]
         if absent:
             raise ParseFailure(f"{var} does not give the field(s) {', '.join(absent)}")
@@ -170,6 +227,18 @@ def check_instantiations(code: str, objects: Sequence[SceneObject], schema: Obje
             if (kw.get(p.value) is True) != o.has(p) and (p.value in kw or o.has(p)):
                 raise ParseFailure(f"{var} ({o.name}) must have {p.value}={o.has(p)}")
     return "\n".join(kept)
+
+
+def instance_variables(init_src: str) -> dict[str, str]:
+    """Variable → object name of the ``objectN = Object(name=...)`` lines."""
+    out = {}
+    for node in _parse(init_src, "initial state").body:
+        if isinstance(node, ast.Assign) and isinstance(node.value, ast.Call) and len(node.targets) == 1 \
+                and isinstance(node.targets[0], ast.Name):
+            name = _kwargs(node.value).get("name")
+            if isinstance(name, str):
+                out[node.targets[0].id] = name
+    return out
 
 
 def check_plan_block(code: str) -> str:

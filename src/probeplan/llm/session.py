@@ -40,7 +40,7 @@ class ScriptWriter:
         """Initial state (needs the object classes), then goal table."""
         self.init_src = initial_state(self.model, self.task.objects, self.object_src, corrections=self.corrections)
         self.goal_table = goal_state(self.model, self.task.objects, self.task.instruction,
-                                     corrections=self.corrections)
+                                     object_src=self.object_src, corrections=self.corrections)
 
     def write_plan(self) -> str:
         self.plan_src = task_plan(self.model, self.script_without_plan, self.goal_table, self.task.objects,

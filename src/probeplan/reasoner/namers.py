@@ -13,7 +13,7 @@ from __future__ import annotations
 import abc
 from dataclasses import dataclass
 
-from ..model import ObjectName, ProbeplanError
+from ..model import ObjectName, ProbeplanError, disambiguate
 from ..registry import Registry
 from .perception import DetectedObject, Perception, parse_variant
 
@@ -59,6 +59,10 @@ _OVERLAYS = {"none": frozenset(), "bb": frozenset({"boxes"}), "graph": frozenset
              "bb+graph": frozenset({"boxes", "graph"})}
 
 
+#: What the language-model namer does with a name that disagrees with the measured one.
+PREFER = ("measured", "model")
+
+
 @namers.register("llm")
 class LLMNamer(Namer):
     """A language model names the objects from the annotated and the plain views.
@@ -66,16 +70,26 @@ class LLMNamer(Namer):
     The model answers with a list of names, not with box numbers, so each name
     is tied to the detection whose measured colour, dimension and shape agree
     with it best (see :func:`match_names`).
+
+    Every disagreement with the measurement is a warning. With ``prefer="measured"``
+    (the run's default) a name whose dimension or shape contradicts the
+    measurement is replaced by the measured name, since the robot's probing
+    action and the knowledge-base key follow from it; a name that differs only in
+    colour is kept (colour words are the model's vocabulary). With
+    ``prefer="model"`` (the naming benchmark) the model's names are kept as given.
     """
 
     name = "llm"
 
-    def __init__(self, model=None, variant: str = "bb+graph") -> None:
+    def __init__(self, model=None, variant: str = "bb+graph", prefer: str = "measured") -> None:
         if model is None:
             raise ProbeplanError("--naming llm needs a language model: give --llm openai:MODEL, record:FILE "
                                  "or replay:FILE")
+        if prefer not in PREFER:
+            raise ProbeplanError(f"unknown naming preference {prefer!r} (known: {', '.join(PREFER)})")
         self.model = model
         self.variant = parse_variant(variant)
+        self.prefer = prefer
         self._details: dict = {}
 
     def name_objects(self, perception: Perception) -> list[NamedObject]:
@@ -85,13 +99,35 @@ class LLMNamer(Namer):
         names = name_objects(self.model, perception.annotated(self.variant), perception.views.images,
                              overlays=_OVERLAYS[self.variant], expected_count=len(detections))
         order = match_names(names, detections)
+        used, warnings = self._reconcile(names, [detections[j] for j in order])
         self._details = {
             "variant": self.variant,
             "answer": list(names),
-            "matched": [{"name": n, "detection": detections[j].index, "perception_name": detections[j].name}
-                        for n, j in zip(names, order)],
+            "matched": [{"name": u, "model_name": n, "detection": detections[j].index,
+                         "perception_name": detections[j].name}
+                        for n, u, j in zip(names, used, order)],
+            "warnings": warnings,
         }
-        return [NamedObject(n, detections[j]) for n, j in zip(names, order)]
+        return [NamedObject(u, detections[j]) for u, j in zip(used, order)]
+
+    def _reconcile(self, names: list[str], detections: list[DetectedObject]) -> tuple[list[str], list[str]]:
+        """The names to use and a warning per name that disagrees with its detection's measured name."""
+        chosen, warnings = [], []
+        for name, det in zip(names, detections):
+            n, measured = ObjectName.parse(name), ObjectName.parse(det.name)
+            pairs = (("dimension", n.dimension.value, measured.dimension.value), ("shape", n.shape, measured.shape),
+                     ("colour", n.color, measured.color))
+            differs = [(what, a, b) for what, a, b in pairs if a != b]
+            if not differs:
+                chosen.append(n.base)
+                continue
+            replace = self.prefer == "measured" and any(w in ("dimension", "shape") for w, _, _ in differs)
+            chosen.append(measured.base if replace else n.base)
+            what = ", ".join(f"{w} {a} vs {b}" for w, a, b in differs)
+            warnings.append(f"naming: the model called detection {det.index} {name}, but the robot measured "
+                            f"{measured.base} ({what}); "
+                            + (f"the run uses {measured.base}" if replace else f"the run keeps {n.base}"))
+        return disambiguate(chosen), warnings
 
     def details(self) -> dict:
         return dict(self._details)

@@ -172,7 +172,8 @@ class PropertyReasoner:
             raise ProbeplanError(f"naming gave the same name to several objects: {', '.join(dupes)}")
 
         timings.update(probe=0.0, decide=0.0, kb=0.0, save=0.0)
-        reasoning = Reasoning([], perception, background, self.namer.details(), timings)
+        details = self.namer.details()
+        reasoning = Reasoning([], perception, background, details, timings, warnings=list(details.get("warnings", [])))
         for i, obj in enumerate(named):
             reasoning.objects.append(self._settle(lab, obj, i, len(named), reasoning))
         self.progress("properties known", len(named), len(named))

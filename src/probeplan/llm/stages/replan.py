@@ -16,7 +16,7 @@ from ..context import constraint_lines, primitive_definitions
 from ..conversation import DEFAULT_CORRECTIONS, Conversation, free_text
 from ..script import plan_of, without_plan
 from ..templates import render
-from .actions import parse_action_class
+from .actions import ask_action_class
 from .task_plan import parse_plan_block
 
 
@@ -39,8 +39,8 @@ def replan_actions(model: ChatModel, script: str, exe: str, objects: Sequence[Sc
     rules = constraint_lines(objects)
     analysis = chat.ask(render("replan_actions.analyse", script=script.strip(), exe=_exe(exe), constraints=rules),
                         free_text)
-    action_src = chat.ask(render("replan_actions.fix", primitives=primitive_definitions(), constraints=rules),
-                          parse_action_class)
+    action_src = ask_action_class(chat, render("replan_actions.fix", primitives=primitive_definitions(),
+                                               constraints=rules), objects)
     return ActionRevision(analysis, action_src)
 
 
