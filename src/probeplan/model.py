@@ -20,16 +20,22 @@ class ProbeplanError(Exception):
     """An error a user can act on: the CLI prints its message on one line and exits non-zero."""
 
 
-class NoUsableAnswer(ProbeplanError):
+class StageFailed(ProbeplanError):
+    """A language-model stage could not go on (its backend failed, its replay cassette ran out, or, as
+    :class:`NoUsableAnswer`, no answer could be used); ``stage`` is the stable stage name. A run that meets
+    one writes its run JSON with ``status: failed`` and exits 4."""
+
+    def __init__(self, stage: str, message: str) -> None:
+        super().__init__(message)
+        self.stage = stage
+
+
+class NoUsableAnswer(StageFailed):
     """A language-model stage gave up: none of the model's answers (after its corrections) could be used.
 
     That is the method failing, not the program: the benchmarks score it as a wrong answer. Callers tell it
     apart by its type, never by its message.
     """
-
-    def __init__(self, stage: str, message: str) -> None:
-        super().__init__(message)
-        self.stage = stage
 
 
 class Property(str, Enum):

@@ -112,6 +112,9 @@ class RunResult:
     warnings: list[str]
     files: dict[str, str]
     out: str
+    status: str = "completed"                 # "failed": a stage failed (exit 4); the plan fields are then empty
+    failed_stage: str | None = None           # the stage that failed (a language-model stage name, or a step)
+    error: str | None = None                  # its one-line error
     format: str = RUN_FORMAT
 
     _NESTED = {"scene": SceneInfo, "stages": StageChoices}

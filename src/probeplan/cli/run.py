@@ -1,6 +1,7 @@
 """Commands: ``probeplan run`` (the whole pipeline on one scene) and ``probeplan bench run`` (its speed).
 
-Exit codes of ``run``: 0 when the plan is valid, 1 when it is not, 2 for bad input.
+Exit codes of ``run``: 0 when the plan is valid, 1 when it is not, 2 for bad input, 4 when a stage
+failed (run.json and the report are still written; see docs/run.md).
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ def _show(d: dict) -> None:
         print(f"  {e}")
     if d["llm_calls"]:
         print(f"language model: {d['llm_calls']} calls, {d['llm']['tokens_in']} tokens in, "
-              f"{d['llm']['tokens_out']} out")
+              f"{d['llm']['tokens_out']} out, cost ${d['llm'].get('cost_usd', 0):.4f}")
     print(f"time: {d['timings']['total']:.1f} s")
     print(f"report: {d['files']['report_html']}")
 
@@ -86,9 +87,29 @@ def run_cmd(
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
                          detector=detector, detector_weights=detector_weights, vit_weights=vit_weights)
     result = run(options, Progress() if quiet else RichProgress())
+    if result.status == "failed":
+        _fail(result.to_dict(), as_json)
     emit(result.to_dict(), as_json, _show)
     if not result.success:
         raise typer.Exit(1)
+
+
+#: ``probeplan run``'s exit code when a stage failed (run.json and the report are written all the same).
+EXIT_STAGE_FAILED = 4
+
+
+def _fail(data: dict, as_json: bool) -> None:
+    """A run that stopped at a stage: its JSON (with --json), one error line, exit 4."""
+    import sys
+
+    from .common import dumps
+
+    if as_json:
+        sys.stdout.write(dumps(data) + "\n")
+    llm = data["llm"]
+    spent = f"; {llm['calls']} model call(s), cost ${llm.get('cost_usd', 0):.4f} so far" if llm.get("calls") else ""
+    print(f"probeplan: error: {data['error']}{spent}; run.json and the report are in {data['out']}", file=sys.stderr)
+    raise typer.Exit(EXIT_STAGE_FAILED)
 
 
 @bench_app.command("run")

@@ -72,12 +72,15 @@ class ReplayChat(ChatModel):
         self._used[stage] = n + 1
         rec = self._recorded.get((stage, n), {})
         return Completion(answers[n], int(rec.get("tokens_in", 0)), int(rec.get("tokens_out", 0)),
-                          self._model, latency_s=1e-9)
+                          str(rec.get("model") or self._model), latency_s=1e-9)
 
     def unused(self) -> dict[str, int]:
         """Answers per stage that the run never asked for (a hint that the cassette and the run disagree)."""
         left = {s: len(a) - self._used.get(s, 0) for s, a in self._responses.items()}
         return {s: k for s, k in left.items() if k > 0}
+
+    def unused_answers(self) -> dict[str, int]:
+        return self.unused()
 
 
 class RecordingChat(ChatModel):
@@ -107,6 +110,9 @@ class RecordingChat(ChatModel):
         answers.append(c.text)
         write_atomically(self.path, json.dumps(self._data, indent=2, ensure_ascii=False) + "\n")
         return c
+
+    def unused_answers(self) -> dict[str, int]:
+        return self.inner.unused_answers()
 
     def close(self) -> None:
         self.inner.close()

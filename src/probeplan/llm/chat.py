@@ -177,7 +177,9 @@ MAX_ANSWER_CHARS = 200_000
 class ChatModel(abc.ABC):
     """A language model that answers conversations; subclasses implement :meth:`_complete`.
 
-    :meth:`complete` checks the stage name and counts the call in :attr:`usage`.
+    :meth:`complete` checks the stage name, counts the call, its tokens and its cost (from the price
+    table, :mod:`probeplan.llm.pricing`) in :attr:`usage`, and writes it to the attached
+    :class:`~probeplan.llm.transcript.Transcript`, if any — a call that fails too.
     """
 
     #: The spec string that created this model, e.g. ``openai:gpt-4o``; shown in reports.
@@ -185,22 +187,51 @@ class ChatModel(abc.ABC):
 
     def __init__(self) -> None:
         self.usage = UsageLedger()
+        self.transcript = None          # a Transcript, attached by the run
+        self.warnings: list[str] = []   # answers that contradicted a measurement or K (the run reports them)
+        self._prices = None
+
+    @property
+    def prices(self):
+        """The price table (loaded on first use; ``$PROBEPLAN_PRICES`` overrides the shipped one)."""
+        if self._prices is None:
+            from .pricing import load_prices
+
+            self._prices = load_prices()
+        return self._prices
 
     def complete(self, stage: str, messages: Sequence[Message], *, images_present: bool | None = None) -> Completion:
         check_stage(stage)
         if images_present is None:
             images_present = has_images(messages)
         start = time.perf_counter()
-        completion = self._complete(stage, list(messages), images_present=images_present)
+        try:
+            completion = self._complete(stage, list(messages), images_present=images_present)
+        except Exception as e:
+            if self.transcript is not None:
+                self.transcript.record(stage, messages, None, error=str(e) or type(e).__name__)
+            raise
         cap = getattr(self, "max_answer_chars", MAX_ANSWER_CHARS)
         if len(completion.text) > cap:
-            raise ProbeplanError(f"stage {stage}: the answer has {len(completion.text)} characters, more than the "
-                                 f"cap of {cap}; it was not used")
+            error = (f"stage {stage}: the answer has {len(completion.text)} characters, more than the "
+                     f"cap of {cap}; it was not used")
+            if self.transcript is not None:
+                self.transcript.record(stage, messages, None, error=error)
+            raise ProbeplanError(error)
         if not completion.latency_s:
             completion = Completion(completion.text, completion.tokens_in, completion.tokens_out,
                                     completion.model, time.perf_counter() - start)
-        self.usage.add(stage, completion.tokens_in, completion.tokens_out)
+        cost = self.prices.cost(completion.model or self.spec, completion.tokens_in, completion.tokens_out)
+        self.usage.add(stage, completion.tokens_in, completion.tokens_out, cost,
+                       model=completion.model or self.spec)
+        if self.transcript is not None:
+            self.transcript.record(stage, messages, completion,
+                                   cost_usd=round(cost, 8) if cost is not None else None)
         return completion
+
+    def unused_answers(self) -> dict[str, int]:
+        """Answers a replayed cassette holds that the run never asked for, per stage (none for a live model)."""
+        return {}
 
     @abc.abstractmethod
     def _complete(self, stage: str, messages: list[Message], *, images_present: bool) -> Completion:
@@ -210,5 +241,5 @@ class ChatModel(abc.ABC):
         """Release connections or flush files."""
 
     def usage_report(self) -> dict:
-        """The run JSON's ``llm`` field."""
-        return {"backend": self.spec, **self.usage.to_dict()}
+        """The run JSON's ``llm`` field: calls, tokens, corrections and cost, in total and per stage."""
+        return {"backend": self.spec, **self.usage.to_dict(), "prices": self.prices.to_dict()}

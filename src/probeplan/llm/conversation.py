@@ -9,12 +9,13 @@ from __future__ import annotations
 
 from typing import Callable, TypeVar
 
-from ..model import NoUsableAnswer
+from ..model import NoUsableAnswer, ProbeplanError, StageFailed
 from .chat import ChatModel, ImageLike, Message
 from .parsing import ParseFailure
 from .templates import render
 
 T = TypeVar("T")
+
 
 #: How many corrective retries a malformed answer gets before the stage fails.
 DEFAULT_CORRECTIONS = 2
@@ -39,14 +40,24 @@ class Conversation:
         stage fails with a :class:`~probeplan.model.NoUsableAnswer` quoting the start of the last answer.
         """
         self.messages.append(Message.user(*([parts] if isinstance(parts, str) else parts)))
+        reason: str | None = None
         for attempt in range(self.corrections + 1):
-            answer = self.model.complete(self.stage, self.messages).text
+            try:
+                answer = self.model.complete(self.stage, self.messages).text
+            except StageFailed:
+                raise
+            except ProbeplanError as e:
+                why = f"; the answer before was rejected: {reason}" if reason else ""
+                text = str(e) if str(e).startswith(f"stage {self.stage}") else f"stage {self.stage}: {e}"
+                raise StageFailed(self.stage, text + why) from None
             self.answers.append(answer)
             self.messages.append(Message.assistant(answer))
             try:
                 return parse(answer)
             except ParseFailure as failure:
                 reason = failure.reason
+                if failure.disagreement:
+                    self.model.warnings.append(failure.disagreement)
             if attempt < self.corrections:
                 self.model.usage.correction(self.stage)
                 self.messages.append(Message.user(render("corrective", reason=reason)))

@@ -18,11 +18,15 @@ from ..model import ObjectName, ProbeplanError, Property, disambiguate
 
 
 class ParseFailure(Exception):
-    """An answer that cannot be used; ``reason`` says what was wrong, for the corrective message."""
+    """An answer that cannot be used; ``reason`` says what was wrong, for the corrective message.
 
-    def __init__(self, reason: str) -> None:
+    ``disagreement`` (optional) says, for the run's warnings, how the answer contradicted what the robot
+    measured or the knowledge base holds."""
+
+    def __init__(self, reason: str, disagreement: str | None = None) -> None:
         super().__init__(reason)
         self.reason = reason
+        self.disagreement = disagreement
 
 
 _QUOTES = "'\"`“”‘’«»"

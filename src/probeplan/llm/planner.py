@@ -84,6 +84,7 @@ class LLMPlanner(Planner):
         self.domain = domain
         self.corrections = corrections
         self.writer: ScriptWriter | None = None
+        self._regenerated: str | None = None       # the part the last replanning round wrote again
         self._task_key: dict | None = None
 
     def prepare(self, problem: PlanningProblem) -> PlanningProblem:
@@ -129,13 +130,19 @@ class LLMPlanner(Planner):
         script = writer.replan(feedback.exe) if feedback is not None and writer.plan_src else writer.write_plan()
         plan, skipped = plan_steps(script)
         message = f"plan calls not read as steps: {'; '.join(skipped)}" if skipped else None
+        details = {"llm": self.chat.usage_report(), "goal_table": writer.goal_table, "plan_block": plan_of(script)}
+        if feedback is not None:
+            # what this round wrote again: the part the failure pointed to, then the plan
+            details["regenerated"] = [p for p in (self._regenerated,) if p and p != "plan"] + ["plan"]
         return PlanResult(plan, self.name, time.perf_counter() - start, script, solved=bool(plan.steps),
-                          message=message, details={"llm": self.chat.usage_report(), "goal_table": writer.goal_table,
-                                                    "plan_block": plan_of(script)})
+                          message=message, details=details)
 
     def regenerate_actions(self, problem: PlanningProblem, feedback: "Feedback") -> PlanningProblem:
+        """Replanning step 1: write again the part of the script the failure points to — the actions (broken
+        rules, goal not reached, an error inside a method), the initial state (an error at an ``Object(...)``
+        line, e.g. a field the class lacks), the object classes, or nothing but the plan (an error in it)."""
         writer = self._writer_for(problem)
-        writer.regenerate_actions(feedback.exe)
+        self._regenerated = writer.repair(feedback.verdict)
         return problem.with_domain_python(writer.object_src + "\n\n\n" + writer.action_src + "\n")
 
 

@@ -225,7 +225,11 @@ def check_instantiations(code: str, objects: Sequence[SceneObject], schema: Obje
             if p.value in kw and kw[p.value] not in (True, False):
                 raise ParseFailure(f"{var}: {p.value} must be True or False")
             if (kw.get(p.value) is True) != o.has(p) and (p.value in kw or o.has(p)):
-                raise ParseFailure(f"{var} ({o.name}) must have {p.value}={o.has(p)}")
+                settled = ", ".join(sorted(q.value for q in o.properties)) or "no property"
+                raise ParseFailure(f"{var} ({o.name}) must have {p.value}={o.has(p)}",
+                                   f"initial_state: the model gave {o.name} {p.value}={not o.has(p)}, but its "
+                                   f"properties, as probed or known from the knowledge base, are {settled}; "
+                                   "the answer was sent back")
     return "\n".join(kept)
 
 

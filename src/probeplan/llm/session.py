@@ -7,13 +7,19 @@ the step.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
+from ..instance.describe import INIT_HEADER
 from ..model import Task
 from .chat import ChatModel
 from .conversation import DEFAULT_CORRECTIONS
 from .script import assemble_script
 from .stages import generate_actions, generate_predicates, goal_state, initial_state, replan_actions, replan_plan, task_plan
+
+#: The script's parts, in order, as :meth:`ScriptWriter.blame` names them.
+PARTS = ("object_classes", "actions", "initial_state", "plan")
+_LINE = re.compile(r"^line (\d+)\b")
 
 
 @dataclass
@@ -60,6 +66,58 @@ class ScriptWriter:
     @property
     def script(self) -> str:
         return assemble_script(self.object_src, self.action_src, self.init_src, self.plan_src)
+
+    def part_at(self, line: int) -> str | None:
+        """Which part of :attr:`script` holds its 1-based ``line``."""
+        texts = [self.object_src.strip(), self.action_src.strip(), (INIT_HEADER + "\n" + self.init_src.strip()),
+                 self.plan_src.strip()]
+        start = 1
+        for part, text in zip(PARTS, texts):
+            if not text:
+                continue
+            end = start + len(text.splitlines())
+            if start <= line < end:
+                return part
+            start = end + 2                  # the parts are joined by two blank lines
+        return None
+
+    def blame(self, verdict) -> str:
+        """The part of the script a failed verdict points to, so that part is written again.
+
+        A syntax or run-time error names a line: the part holding it (a ``TypeError`` at an
+        ``Object(...)`` line is the initial state's, an ``AttributeError`` inside a method the actions').
+        Broken rules (``Cannot …``) and a goal not reached are the actions', as in the paper.
+        """
+        for message in (verdict.syntax_error, verdict.runtime_error, verdict.blocked):
+            m = _LINE.match(message or "")
+            if m:
+                part = self.part_at(int(m.group(1)))
+                if part is not None:
+                    return part
+        return "actions"
+
+    def regenerate_initial_state(self, exe: str) -> str:
+        """Replanning: the instantiations written again (stage ``initial_state``) after ``exe`` showed them wrong."""
+        self.init_src = initial_state(self.model, self.task.objects, self.object_src, corrections=self.corrections,
+                                      failure=exe)
+        return self.script
+
+    def regenerate_object_classes(self, exe: str) -> str:
+        """Replanning: Object and Box written again, then the initial state for them."""
+        self.object_src = generate_predicates(self.model, self.task.objects, corrections=self.corrections)
+        return self.regenerate_initial_state(exe)
+
+    def repair(self, verdict) -> str:
+        """Write again the part ``verdict`` points to (:meth:`blame`); that part's name. The plan itself is
+        rewritten by :meth:`replan` afterwards in every case."""
+        part = self.blame(verdict)
+        if part == "initial_state":
+            self.regenerate_initial_state(verdict.exe)
+        elif part == "object_classes":
+            self.regenerate_object_classes(verdict.exe)
+        elif part == "actions":
+            self.regenerate_actions(verdict.exe)
+        return part
 
     def regenerate_actions(self, exe: str) -> str:
         """Replanning step 1: analyse ``exe`` and rewrite class Action (the plan is kept). The new script."""

@@ -97,7 +97,8 @@ class Round:
                                    and not v.blocked),
                 "goal_reached": v.goal_reached, "semantic_errors": v.semantic_errors, "unreached": v.unreached,
                 "syntax_error": v.syntax_error, "runtime_error": v.runtime_error, "blocked": v.blocked,
-                "violations": v.violations}
+                "violations": v.violations,
+                **({"regenerated": self.result.details["regenerated"]} if "regenerated" in self.result.details else {})}
 
 
 @dataclass

@@ -131,7 +131,7 @@ class PropertyReasoner:
 
     def __init__(self, kb: KnowledgeBase, namer: Namer, prober: Prober | Callable[[], Prober],
                  out_dir: Path | None = None, progress: Progress | None = None, detector=None,
-                 retries: int = PROBE_RETRIES) -> None:
+                 retries: int = PROBE_RETRIES, cross_check: Callable[[], Prober] | None = None) -> None:
         if retries < 0:
             raise ProbeplanError(f"probe retries must be 0 or more, got {retries}")
         self.retries = int(retries)
@@ -141,6 +141,9 @@ class PropertyReasoner:
         self._prober = prober
         self.out_dir = Path(out_dir) if out_dir is not None else None
         self.progress = progress or (lambda description, done, total: None)
+        # A second prober (a factory) that decides from the same record; where it disagrees with the
+        # first, the run is warned (e.g. a language model's reading of the images against the measurement).
+        self._cross_check = cross_check
 
     @property
     def prober(self) -> Prober:
@@ -207,6 +210,7 @@ class PropertyReasoner:
                 f"prober {self.prober.name!r} decided {decision.property.value} for {obj.name}, which a "
                 f"{dim.value} object cannot have (expected one of {', '.join(p.value for p in allowed)})")
 
+        self._compare(record, obj.name, decision, reasoning)
         t = time.perf_counter()
         files = save_probe(record, self.out_dir / "probes" / obj.name) if self.out_dir is not None else None
         timings["save"] += time.perf_counter() - t
@@ -224,6 +228,23 @@ class PropertyReasoner:
         self.progress(f"{obj.name}: {decision.property.word}", i + 1, n)
         return ReasonedObject(obj.name, obj.detection, stored.properties, SOURCE_PROBED, stored.provenance.value,
                               stored.evidence, files, decision)
+
+    def _compare(self, record: ProbeRecord, name: str, decision: ProbeDecision, reasoning: Reasoning) -> None:
+        """Warn when the cross-checking prober decides otherwise from the same record."""
+        if self._cross_check is None:
+            return
+        if not isinstance(self._cross_check, Prober):
+            self._cross_check = self._cross_check()
+        try:
+            other = self._cross_check.decide(record, name)
+        except ProbeplanError as e:          # a ProbeFailed too
+            reasoning.warnings.append(f"{name}: the {self._cross_check.name} prober could not check the "
+                                      f"{self.prober.name} decision ({e})")
+            return
+        if other.property is not decision.property:
+            reasoning.warnings.append(
+                f"{name}: {self.prober.name} decided {decision.property.value}, but the {self._cross_check.name} "
+                f"prober reads {other.property.value} from the same probe; the run uses {decision.property.value}")
 
     def _probe_until_decided(self, lab: Lab, target, action: ProbeAction, name: str, i: int, n: int,
                              timings: dict[str, float]) -> tuple[ProbeRecord, ProbeDecision, list[dict]]:

@@ -29,7 +29,7 @@ _STAGE_WORDS = {
 _UNITS = {"_n": " (N)", "_m": " (m)", "_s": " (s)", "_m2": " (m²)"}
 _SECTIONS = [("scene", "1. Scene"), ("properties", "2. Properties"), ("probes", "3. Probes"),
              ("domain", "4. Domain and instance"), ("plan", "5. Plan"), ("validation", "6. Validation"),
-             ("costs", "7. Time and model use")]
+             ("costs", "7. Time and model use"), ("transcript", "8. Transcript")]
 _PHASE_WORDS = {"before": "before the action", "during": "during the action", "after": "after the robot let go"}
 _ACTION_WORDS = {"bend": "bent it", "fold": "folded it", "push": "pushed down on it"}
 _TIMING_WORDS = {
@@ -381,14 +381,21 @@ def _costs(run: RunResult) -> list[Block]:
                            Table(["stage", "seconds", "share"], rows)]
     llm = run.llm
     if llm.get("calls"):
-        rows = [[stage, str(u["calls"]), str(u["tokens_in"]), str(u["tokens_out"]), str(u.get("corrections", 0))]
-                for stage, u in llm["by_stage"].items()]
+        rows = [[stage, str(u["calls"]), str(u["tokens_in"]), str(u["tokens_out"]), str(u.get("corrections", 0)),
+                 _usd(u.get("cost_usd", 0.0))] for stage, u in llm["by_stage"].items()]
         rows.append(["all stages", str(llm["calls"]), str(llm["tokens_in"]), str(llm["tokens_out"]),
-                     str(llm.get("corrections", 0))])
-        blocks += [Para(f"Language model `{llm.get('backend', '')}`: calls and tokens per stage (corrections: answers "
-                        "that could not be used and were asked again; a replayed cassette reports the tokens it "
-                        "recorded, 0 when it has none)."),
-                   Table(["stage", "calls", "tokens in", "tokens out", "corrections"], rows)]
+                     str(llm.get("corrections", 0)), _usd(llm.get("cost_usd", 0.0))])
+        prices = llm.get("prices", {})
+        unpriced = (f" No price is known for {', '.join(llm['unpriced_models'])}: those calls are not in the cost."
+                    if llm.get("unpriced_models") else "")
+        blocks += [Para(f"Language model `{llm.get('backend', '')}`: calls, tokens and cost per stage (corrections: "
+                        "answers that could not be used and were asked again; a replayed cassette reports the tokens "
+                        "it recorded, 0 when it has none)."),
+                   Table(["stage", "calls", "tokens in", "tokens out", "corrections", "cost (USD)"], rows),
+                   Para(f"Cost of the run: {_usd(llm.get('cost_usd', 0.0))} US dollars, the sum over the "
+                        f"{llm['calls']} calls of the transcript, at the prices of {prices.get('source', 'the price table')} "
+                        f"(per {int(prices.get('per_tokens', 1e6)):,} tokens; override with $PROBEPLAN_PRICES)."
+                        + unpriced)]
     else:
         blocks.append(Para("No language model was used."))
     files = run.files
@@ -399,9 +406,70 @@ def _costs(run: RunResult) -> list[Block]:
     return blocks
 
 
+def _usd(v: float | None) -> str:
+    return "—" if v is None else f"{v:.6f}"
+
+
+def _transcript(run: RunResult) -> list[Block]:
+    """Every model call, grouped by stage, each stage collapsed: the newest message of each call and the answer."""
+    from ..llm.transcript import read_transcript
+
+    path = run.files.get("llm_transcript")
+    if not path or not Path(path).is_file():
+        return []
+    entries = read_transcript(Path(path))
+    blocks: list[Block] = [Heading(2, "8. Language-model transcript", "transcript"),
+                           Para(f"Every call of the run, in `{_rel(path, run)}` (one JSON object per line: stage, the "
+                                "messages sent with images as files, the answer, tokens, latency, cost). Below, per "
+                                "stage, each call's newest message and its answer; the earlier turns of a conversation "
+                                "are in the file.")]
+    stages: dict[str, list[dict]] = {}
+    for e in entries:
+        stages.setdefault(e["stage"], []).append(e)
+    for stage, calls in stages.items():
+        cost = sum(c.get("cost_usd") or 0.0 for c in calls)
+        inner: list[Block] = []
+        for c in calls:
+            last = c["messages"][-1] if c["messages"] else {"parts": []}
+            prompt = "\n".join(p["text"] if "text" in p else f"[image {p['image']}]" for p in last["parts"])
+            head = (f"Call {c['call']} ({stage} #{c['n']}), model {c.get('model') or '?'}: {c['tokens_in']} tokens in, "
+                    f"{c['tokens_out']} out, {_usd(c.get('cost_usd'))} USD"
+                    + (f", {c['latency_s']:.2f} s" if c.get("latency_s") else ""))
+            inner += [Para(head), Code(prompt, wrap=True)]
+            inner += [Para("Answer:"), Code(c["answer"], wrap=True)] if c.get("answer") is not None else \
+                [Para(f"No answer: {c.get('error')}", "bad")]
+        blocks.append(Details(f"{stage}: {len(calls)} call{'s' if len(calls) != 1 else ''}, "
+                              f"{sum(c['tokens_in'] for c in calls)} tokens in, "
+                              f"{sum(c['tokens_out'] for c in calls)} out, {_usd(cost)} USD", inner))
+    return blocks
+
+
+def _failure(run: RunResult) -> list[Block]:
+    """The report of a run that stopped at a stage: where, why, and what had been done and spent."""
+    scene = run.scene
+    stage = run.failed_stage
+    error = (run.error or "").removeprefix(f"stage {stage}: ")
+    blocks: list[Block] = [
+        Heading(1, f"probeplan run failed: {scene.source} (seed {scene.seed})"),
+        Para(f"The run stopped at stage {stage}: {error}", "bad"),
+        Para(f"{len(run.objects)} object(s) had their properties settled before it stopped; "
+             f"{run.llm_calls} language-model call(s) were made, costing {_usd(run.llm.get('cost_usd', 0.0))} "
+             "US dollars. The run JSON, the transcript and this report were written all the same."),
+    ]
+    if run.warnings:
+        blocks += [Heading(3, "Warnings"), Bullets(run.warnings)]
+    if run.objects:
+        blocks += [Table(["object", "property", "source"],
+                         [[o["name"], _words(o["properties"]), o["source"]] for o in run.objects])]
+    return blocks + _costs(run)
+
+
 def build(run: RunResult) -> tuple[str, list[Block]]:
-    """The report's title and blocks for one run."""
+    """The report's title and blocks for one run (a failed run gets a short report of what was done)."""
+    if run.status == "failed":
+        blocks = _failure(run) + _transcript(run)
+        return (blocks[0].text if isinstance(blocks[0], Heading) else "probeplan run"), blocks
     blocks = _summary(run) + _scene(run) + _properties(run) + _probes(run) + _domain(run) + _plan(run) \
-        + _validation(run) + _costs(run)
+        + _validation(run) + _costs(run) + _transcript(run)
     title = blocks[0].text if isinstance(blocks[0], Heading) else "probeplan run"
     return title, blocks

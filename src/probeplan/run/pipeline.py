@@ -40,14 +40,22 @@ def load_scene(options: RunOptions) -> tuple[LabScene, str]:
     return scene_from_file(options.scene), str(options.scene)
 
 
+#: The pipeline steps a failure is reported at when no language-model stage names itself.
+STEP_SETUP, STEP_LAYOUT, STEP_PROPERTIES, STEP_PLANNING = "setup", "layout", "properties", "planning"
+
+
 def run(options: RunOptions, progress: Progress | None = None,
         lab_factory: Callable[[], Lab] | None = None) -> RunResult:
     """Carry out one run and write its files; returns the result (also written to ``out/run.json``).
 
-    ``lab_factory`` makes the lab (default: ``labs.create(options.lab)``).
+    ``lab_factory`` makes the lab (default: ``labs.create(options.lab)``). Bad input raises
+    :class:`ProbeplanError`. A stage that fails later does not: the run JSON (``status: failed``, the
+    failed stage, the error, the language-model calls, tokens and cost so far), the report and the
+    transcript are written, and the returned result says so.
     """
     from ..lab import labs
     from ..llm.spec import chat_model_or_none
+    from ..llm.transcript import Transcript
     from ..llm.usage import UsageLedger
 
     started = time.perf_counter()
@@ -62,6 +70,13 @@ def run(options: RunOptions, progress: Progress | None = None,
 
     timings: dict[str, float] = {}
     chat = chat_model_or_none(options.llm) if options.model_stages() else None
+    if chat is not None:
+        chat.prices                      # a bad $PROBEPLAN_PRICES file is bad input: refused before any stage
+        chat.transcript = Transcript(out)
+    step = STEP_SETUP
+    reasoning: Reasoning | None = None
+    kb_path = ""
+    failure: ProbeplanError | None = None
     try:
         namer = namers.create(options.naming, **({"model": chat} if options.naming == "llm" else {}))
         # a factory: the prober (and any model weights it loads) is made only when an object needs probing
@@ -72,23 +87,29 @@ def run(options: RunOptions, progress: Progress | None = None,
             raise ProbeplanError(f"--probing {options.probing}: no such prober is installed "
                                  f"(available: {', '.join(probers.names())})")
         with KnowledgeBase(resolve_kb_path(options.kb)) as kb:
+            kb_path = str(kb.path)
             lab = (lab_factory or (lambda: labs.create(options.lab)))()
             try:
+                step = STEP_LAYOUT
                 with progress.stage(f"laying out {scene_source} (seed {options.seed})"):
                     t = time.perf_counter()
                     lab.setup(scene, seed=options.seed)
                     timings["setup"] = time.perf_counter() - t
+                step = STEP_PROPERTIES
                 with progress.stage("finding, naming and learning the objects", bar=True):
-                    reasoner = PropertyReasoner(kb, namer, make_prober, out, progress.objects, detector=detector)
+                    # a model's probing decision is checked against the measured one from the same probe
+                    check = partial(probers.create, "measured") if options.probing != "measured" else None
+                    reasoner = PropertyReasoner(kb, namer, make_prober, out, progress.objects, detector=detector,
+                                                cross_check=check)
                     reasoning = reasoner.run(lab)
             finally:
                 lab.close()
-            kb_path = str(kb.path)
         timings.update(reasoning.timings)
         t = time.perf_counter()
         views = _save_views(reasoning, out)
         timings["save"] = timings.get("save", 0.0) + time.perf_counter() - t
 
+        step = STEP_PLANNING
         task = reasoning.task(scene.instruction)
         with progress.stage(f"planning ({options.domain} domain, {options.planner} planner)"):
             config = PlanningConfig(options.planner, domain=options.domain, chat=chat,
@@ -96,14 +117,34 @@ def run(options: RunOptions, progress: Progress | None = None,
             outcome = solve(task, config)
         timings.update({k: v for k, v in outcome.timings.items() if k != "total"})
         plan_files = outcome.write(out / "plan")
-        usage = chat.usage_report() if chat is not None else {"backend": "offline", **UsageLedger().to_dict()}
+    except ProbeplanError as e:
+        if step == STEP_SETUP:
+            raise                        # bad options: nothing was done yet
+        failure = e
     finally:
+        usage = chat.usage_report() if chat is not None else {"backend": "offline", **UsageLedger().to_dict()}
         if chat is not None:
             chat.close()
 
-    result = _result(options, scene, scene_source, kb_path, reasoning, outcome, usage, views, plan_files, timings)
+    if failure is not None:
+        result = _failed(options, scene, scene_source, kb_path, reasoning, usage, timings,
+                         getattr(failure, "stage", step), str(failure))
+    else:
+        result = _result(options, scene, scene_source, kb_path, reasoning, outcome, usage, views, plan_files,
+                         timings)
     if chat is None and options.llm.strip() != "offline":
         result.warnings.append(f"--llm {options.llm} was given, but every stage ran offline")
+    if chat is not None:
+        result.warnings += [w for w in chat.warnings if w not in result.warnings]
+        result.files["llm_transcript"] = str(chat.transcript.path)
+        left = chat.unused_answers() if failure is None else {}
+        if left:
+            result.warnings.append(f"{chat.spec}: {sum(left.values())} answer(s) of the cassette were never used ("
+                                   + ", ".join(f"{k}: {v}" for k, v in left.items())
+                                   + "); the cassette and the run disagree")
+        if usage.get("unpriced_models"):
+            result.warnings.append("no price for the model(s) " + ", ".join(usage["unpriced_models"])
+                                   + " in the price table; their tokens are not in the cost (see $PROBEPLAN_PRICES)")
     for w in result.warnings:
         progress.note(f"warning: {w}")
     with progress.stage("writing the report"):
@@ -123,6 +164,40 @@ def run(options: RunOptions, progress: Progress | None = None,
     except OSError as e:
         raise ProbeplanError(f"cannot write {out / 'run.json'}: {e.strerror or e}") from None
     return result
+
+
+def _failed(options: RunOptions, scene: LabScene, scene_source: str, kb_path: str, reasoning: Reasoning | None,
+            usage: dict, timings: dict, stage: str, error: str) -> RunResult:
+    """The result of a run that stopped at ``stage``: what was done, what it cost, and why it stopped."""
+    objects = reasoning.objects if reasoning is not None else []
+    return RunResult(
+        success=False,
+        scene=SceneInfo(scene.name, scene_source, scene.instruction, options.seed, len(scene.objects)),
+        stages=StageChoices(**options.stages()),
+        kb=kb_path,
+        objects=[o.to_dict() for o in objects],
+        probed=sum(o.source == "probed" for o in objects),
+        known=sum(o.source == "kb" for o in objects),
+        naming=reasoning.naming if reasoning is not None else {},
+        detections=[o.to_dict() for o in reasoning.perception.objects] if reasoning is not None else [],
+        constraints=[],
+        planner="",
+        plan=[],
+        plan_length=0,
+        optimal_length=0,
+        validation=ValidationSummary(False, None, False, [], [], None, None, None, False, []),
+        replans=0,
+        rounds=[],
+        timings=_rounded(timings),
+        llm_calls=usage["calls"],
+        llm=usage,
+        warnings=list(reasoning.warnings) if reasoning is not None else [],
+        files={},
+        out=str(Path(options.out).resolve()),
+        status="failed",
+        failed_stage=stage,
+        error=error,
+    )
 
 
 def _rounded(timings: dict[str, float]) -> dict[str, float]:

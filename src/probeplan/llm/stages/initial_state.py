@@ -16,10 +16,14 @@ STAGE = "initial_state"
 
 
 def initial_state(model: ChatModel, objects: Sequence[SceneObject], object_src: str, *,
-                  corrections: int = DEFAULT_CORRECTIONS) -> str:
-    """``objectN = Object(...)`` lines, one per object in order, checked against the objects' properties."""
+                  failure: str | None = None, corrections: int = DEFAULT_CORRECTIONS) -> str:
+    """``objectN = Object(...)`` lines, one per object (known by its name), checked against the Object
+    class and the objects' properties. ``failure``: the execution result of a script whose initial state
+    was wrong, when the replanning loop asks for it again."""
     schema = object_schema(object_src)
     prompt = render("initial_state", records=object_records(objects), object_src=object_src.strip())
+    if failure:
+        prompt += "\n\n" + render("initial_state.again", exe=failure.strip())
     chat = Conversation(model, STAGE, corrections=corrections)
     return chat.ask(prompt, lambda t: check_instantiations(
         extract_python(t, wants=("Object(",), what="initial state"), objects, schema))
