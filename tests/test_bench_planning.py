@@ -123,3 +123,30 @@ def test_llm_trial_without_its_cassette_fails_alone_and_the_cli_exits_1(tmp_path
     assert (summary["trials"], summary["failed"]) == (2, 1)
     assert "has no cassette for trial planning|llm|15|1" in summary["errors"][0]
     assert "1 trial(s) failed" in p.stderr
+
+
+def test_llm_trials_record_their_calls_tokens_and_cost(tmp_path):
+    """A recorded cassette's token counts make each trial's cost, summed per method in the summary and report."""
+    from probeplan.llm.pricing import load_prices
+
+    cassettes = tmp_path / "cassettes"
+    cassettes.mkdir()
+    llm = f"replay:{cassettes}"
+    t = Trial("planning", "llm", "15", 0, 0, llm=llm)
+    data = json.loads((CASSETTES / "instance15.json").read_text())
+    responses = {k: v for k, v in data["responses"].items() if k in PLANNING_STAGES}
+    exchanges = [{"stage": s, "n": n, "model": "gpt-4o-2024-08-06", "tokens_in": 1000, "tokens_out": 100}
+                 for s, answers in responses.items() for n in range(len(answers))]
+    (cassettes / f"{t.slug}.json").write_text(json.dumps({"format": FORMAT, "responses": responses,
+                                                          "exchanges": exchanges, "meta": {"backend": "openai:gpt-4o"}}))
+    opts = SweepOptions(trials=1, instances=(15,), methods=("llm",), llm=llm)
+    res = run_sweep(["planning"], opts, tmp_path / "out", workers=1, progress=False)
+    run = res.runs[0]
+    assert not run.failed, [r["error"] for r in run.failed]
+    [rec] = run.records
+    price = load_prices().models["gpt-4o"]
+    calls = len(exchanges)
+    assert rec["llm_usage"]["calls"] == calls
+    assert rec["llm_usage"]["cost_usd"] == pytest.approx(calls * (1000 * price.input + 100 * price.output) / 1e6)
+    assert run.summary.metrics["llm_usage"]["llm"]["cost_usd"] == rec["llm_usage"]["cost_usd"]
+    assert "Language-model calls and cost" in (tmp_path / "out" / "report.md").read_text()

@@ -78,8 +78,9 @@ class Summary:
                              "met": percent is not None and percent >= at_least})
 
     def method_metrics(self) -> dict[str, Any]:
-        """The metrics without the headline lines, for a benchmark whose metrics are keyed by method."""
-        return {k: v for k, v in self.metrics.items() if k != "headline"}
+        """The metrics without the headline lines and the language-model usage, for a benchmark whose
+        metrics are keyed by method."""
+        return {k: v for k, v in self.metrics.items() if k not in ("headline", "llm_usage")}
 
 
 class Benchmark(abc.ABC):

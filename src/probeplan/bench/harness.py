@@ -56,19 +56,50 @@ def execute(job: tuple[str, str, SweepOptions, Trial, int]) -> dict:
     ``job`` names the module that registers the benchmark, so a worker process can load it, and the
     driver's process id.
     """
+    from .stages import trial_llm_usage
+
     module, bench_name, opts, trial, driver_pid = job
     start = time.perf_counter()
+    trial_llm_usage()                    # forget models a previous trial in this process left behind
     try:
         _isolate_worker(driver_pid, str(Path(opts.cache_dir) / "workers"))
         importlib.import_module(module)
         result = get_benchmark(bench_name).run_trial(trial, opts)
-        return record(trial, status="ok", result=result, wall_s=time.perf_counter() - start)
+        return record(trial, status="ok", result=result, wall_s=time.perf_counter() - start,
+                      llm_usage=trial_llm_usage())
     except ProbeplanError as e:
-        return record(trial, status="error", result=None, error=str(e), wall_s=time.perf_counter() - start)
+        return record(trial, status="error", result=None, error=str(e), wall_s=time.perf_counter() - start,
+                      llm_usage=trial_llm_usage())
     except Exception as e:  # noqa: BLE001 — a bug in one trial must not lose the others
         tb = traceback.format_exc(limit=6)
         return record(trial, status="error", result={"traceback": tb}, error=f"{type(e).__name__}: {e}",
-                      wall_s=time.perf_counter() - start)
+                      wall_s=time.perf_counter() - start, llm_usage=trial_llm_usage())
+
+
+def llm_cost_table(records: list[dict]):
+    """Language-model calls, tokens and cost per method over a benchmark's trials (None without any call)."""
+    from .benchmark import Table
+
+    by_method: dict[str, dict] = {}
+    for r in records:
+        u = r.get("llm_usage")
+        if not u:
+            continue
+        m = by_method.setdefault(r["method"], {"trials": 0, "calls": 0, "tokens_in": 0, "tokens_out": 0,
+                                                "cost_usd": 0.0, "unpriced_calls": 0})
+        m["trials"] += 1
+        for k in ("calls", "tokens_in", "tokens_out", "cost_usd", "unpriced_calls"):
+            m[k] += u.get(k, 0)
+    if not any(m["calls"] for m in by_method.values()):
+        return None, {}
+    rows = [[method, m["trials"], m["calls"], m["tokens_in"], m["tokens_out"], round(m["cost_usd"], 6),
+             round(m["cost_usd"] / m["trials"], 6)] for method, m in by_method.items()]
+    table = Table("Language-model calls and cost", ["method", "trials", "calls", "tokens in", "tokens out",
+                                                    "cost (USD)", "cost per trial (USD)"], rows,
+                  note="Summed over every trial, errors included, at the prices of the price table "
+                       "(docs/llm.md; $PROBEPLAN_PRICES overrides it). A replayed cassette costs what its "
+                       "recording cost (0 for a hand-written one).")
+    return table, {method: {**m, "cost_usd": round(m["cost_usd"], 6)} for method, m in by_method.items()}
 
 
 @dataclass
@@ -201,6 +232,10 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
         if run.trials:
             ok = [r for r in run.records if r.get("status") == "ok"]
             run.summary = run.benchmark.summarise(ok, opts)
+            table, usage = llm_cost_table(run.records)
+            if table is not None:
+                run.summary.tables.append(table)
+                run.summary.metrics["llm_usage"] = usage
     result.wall_s = time.perf_counter() - started
     result.files = write_outputs(result)
     return result

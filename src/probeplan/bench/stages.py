@@ -40,11 +40,31 @@ def is_no_answer(error: BaseException) -> bool:
     return isinstance(error, NoUsableAnswer)
 
 
+#: The chat models this process opened for the trial it is running (their usage goes into the trial's record).
+OPENED_MODELS: list = []
+
+
 def chat_model(trial: Trial):
     """The chat model of an LLM trial (its own cassette under record:/replay:)."""
     from ..llm.spec import create_chat_model
 
-    return create_chat_model(trial_llm(trial.llm, trial))
+    model = create_chat_model(trial_llm(trial.llm, trial))
+    OPENED_MODELS.append(model)
+    return model
+
+
+def trial_llm_usage() -> dict | None:
+    """Calls, tokens and cost of the chat models opened since the last call (None when there were none)."""
+    if not OPENED_MODELS:
+        return None
+    usage = {"calls": 0, "tokens_in": 0, "tokens_out": 0, "cost_usd": 0.0, "unpriced_calls": 0}
+    for m in OPENED_MODELS:
+        u = m.usage.to_dict()
+        for k in usage:
+            usage[k] += u[k]
+    OPENED_MODELS.clear()
+    usage["cost_usd"] = round(usage["cost_usd"], 6)
+    return usage
 
 
 @lru_cache

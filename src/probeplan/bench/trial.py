@@ -65,9 +65,11 @@ class Trial:
         return asdict(self)
 
 
-def record(trial: Trial, *, status: str, result: dict | None, error: str = "", wall_s: float = 0.0) -> dict:
-    """The JSON line a finished trial leaves in the store."""
-    return {
+def record(trial: Trial, *, status: str, result: dict | None, error: str = "", wall_s: float = 0.0,
+           llm_usage: dict | None = None) -> dict:
+    """The JSON line a finished trial leaves in the store (``llm_usage``: the language-model calls, tokens and
+    cost the trial spent, for a trial that asked a model)."""
+    out = {
         "key": trial.key,
         "benchmark": trial.benchmark,
         "method": trial.method,
@@ -81,3 +83,6 @@ def record(trial: Trial, *, status: str, result: dict | None, error: str = "", w
         "wall_s": round(wall_s, 4),
         "result": result or {},
     }
+    if llm_usage is not None:
+        out["llm_usage"] = llm_usage
+    return out
