@@ -149,3 +149,23 @@ def test_the_appendix_answers_replayed_through_the_cli_give_a_valid_plan(appendi
     names = {o["name"] for o in d["objects"]}
     assert "white_3D_cylinder" in names and "transparent_3D_cuboid" not in names
     assert any("transparent_3D_cuboid" in w and "white_3D_cylinder" in w for w in d["warnings"])
+
+
+def test_a_classical_plan_on_the_models_initial_state_uses_the_models_variables():
+    """With --planner fast-downward on the model's domain, the plan calls the objects by the variables of the
+    model's initial state (the appendix numbers brown_3D_cylinder object5, naming listed it first)."""
+    from probeplan.llm.script import instance_variables
+    from probeplan.model import Plan, Primitive, Step
+    from probeplan.planning import PlanningProblem
+    from probeplan.planning.script import render_main
+
+    init = extract_python(ANSWERS["initial_state"][1], wants=("Object(",))
+    variables = {name: var for var, name in instance_variables(init).items()}
+    order = ["brown_3D_cylinder", "white_3D_cuboid"]
+    objects = [next(o for o in TASK.objects if o.name == n) for n in order]
+    problem = PlanningProblem.from_task(type(TASK)(objects, TASK.instruction))
+    plan = Plan([Step(Primitive.PICK, "brown_3D_cylinder"), Step(Primitive.PICK, "white_3D_cuboid")])
+    assert "action.pick(object0, box)" in render_main(problem.instance, plan)        # the instance's own order
+    main = render_main(problem.instance, plan, variables)
+    assert "action.pick(object5, box)" in main and "action.pick(object0, box)" in main
+    assert main.index("object5") < main.index("object0")

@@ -27,7 +27,7 @@ from ..planning.script import render_main
 from .chat import ChatModel
 from .conversation import DEFAULT_CORRECTIONS
 from .parsing import main_block
-from .script import INIT_HEADER, assemble_script, plan_of
+from .script import INIT_HEADER, assemble_script, instance_variables, plan_of
 from .session import ScriptWriter
 from .spec import create_chat_model
 
@@ -114,9 +114,12 @@ class LLMPlanner(Planner):
         return self.writer.goal_table if self.writer is not None else ""
 
     def script_with_plan(self, problem: PlanningProblem, plan: Plan) -> str:
-        """The script as written so far (classes, actions, initial state) with ``plan`` as its ``__main__`` block."""
+        """The script as written so far (classes, actions, initial state) with ``plan`` as its ``__main__`` block;
+        each object is called by the variable of the model's initial state, which may number the objects in
+        its own order."""
         w = self._writer_for(problem)
-        return assemble_script(w.object_src, w.action_src, w.init_src, render_main(problem.instance, plan))
+        variables = {name: var for var, name in instance_variables(w.init_src).items()}
+        return assemble_script(w.object_src, w.action_src, w.init_src, render_main(problem.instance, plan, variables))
 
     def _writer_for(self, problem: PlanningProblem) -> ScriptWriter:
         if self.writer is None or self._task_key != problem.task.to_dict():

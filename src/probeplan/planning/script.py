@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+from typing import Mapping
+
 from ..instance import Instance
 from ..model import Plan
 
 DONE_MESSAGE = "All task planning is done"
 
 
-def render_main(instance: Instance, plan: Plan) -> str:
-    """The ``if __name__ == "__main__":`` block that runs ``plan`` step by step."""
+def render_main(instance: Instance, plan: Plan, variables: Mapping[str, str] | None = None) -> str:
+    """The ``if __name__ == "__main__":`` block that runs ``plan`` step by step.
+
+    ``variables`` maps an object's name to the variable its instantiation uses, when the initial state
+    is not the instance's own (a language model's, which may number the objects in its own order)."""
     lines = [
         'if __name__ == "__main__":',
         "    action = Action()",
@@ -17,7 +22,8 @@ def render_main(instance: Instance, plan: Plan) -> str:
         "",
     ]
     for step in plan.steps:
-        lines.append(f"    action.{step.action.value}({instance.variable(step.obj)}, box)")
+        var = variables[step.obj] if variables and step.obj in variables else instance.variable(step.obj)
+        lines.append(f"    action.{step.action.value}({var}, box)")
     lines += ["", f'    print("{DONE_MESSAGE}")']
     return "\n".join(lines) + "\n"
 
