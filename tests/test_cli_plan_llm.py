@@ -30,6 +30,10 @@ def test_violating_first_plan_is_repaired_with_one_replan(cli, tmp_path):
     assert first["case"] == "I" and "Cannot place blue_2D_rectangle" in first["semantic_errors"]
     assert last["success"] is True
     assert (tmp_path / "round_0.py").is_file() and (tmp_path / "plan.py").is_file()
+    lines = (tmp_path / "llm" / "transcript.jsonl").read_text().splitlines()
+    assert d["files"]["llm_transcript"] == str(tmp_path / "llm" / "transcript.jsonl")
+    assert len(lines) == d["llm"]["calls"] and json.loads(lines[-1])["stage"] == "replan_plan"
+    assert any("were never used (name_objects: 2, probe: 6)" in w for w in d["warnings"])
 
 
 def test_model_planner_without_a_model_is_one_line(cli):

@@ -169,3 +169,12 @@ def test_a_classical_plan_on_the_models_initial_state_uses_the_models_variables(
     main = render_main(problem.instance, plan, variables)
     assert "action.pick(object5, box)" in main and "action.pick(object0, box)" in main
     assert main.index("object5") < main.index("object0")
+
+
+def test_names_written_in_another_case_are_still_the_scene_objects():
+    from probeplan.llm.parsing import parse_goal_table
+
+    names = [o.name for o in TASK.objects]
+    table = "| Index | Name | Packed |\n" + "\n".join(f"| {i} | {n.upper().replace('_3D_', '_3d_')} | True |"
+                                                  for i, n in enumerate(names))
+    assert [r[1] for r in parse_goal_table(table, names).rows] == names

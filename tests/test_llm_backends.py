@@ -199,9 +199,15 @@ def test_usage_ledger_report_shape(tmp_path):
     m.complete("goal_state", [Message.user("q")])
     m.usage.correction("probe")
     r = m.usage_report()
+    prices = r.pop("prices")
+    assert prices["currency"] == "USD" and prices["source"].startswith("probeplan/data/llm_prices.yaml")
+    # the scripted model has no price: its calls are counted but not priced
     assert r == {"backend": "scripted:test", "calls": 3, "tokens_in": 50, "tokens_out": 15, "corrections": 1,
-                 "by_stage": {"probe": {"calls": 2, "tokens_in": 40, "tokens_out": 10, "corrections": 1},
-                              "goal_state": {"calls": 1, "tokens_in": 10, "tokens_out": 5, "corrections": 0}}}
+                 "cost_usd": 0.0, "unpriced_calls": 3, "unpriced_models": ["scripted"],
+                 "by_stage": {"probe": {"calls": 2, "tokens_in": 40, "tokens_out": 10, "corrections": 1,
+                                        "cost_usd": 0.0, "unpriced_calls": 2},
+                              "goal_state": {"calls": 1, "tokens_in": 10, "tokens_out": 5, "corrections": 0,
+                                             "cost_usd": 0.0, "unpriced_calls": 1}}}
     assert set(r["by_stage"]) <= set(STAGES)
 
 

@@ -103,8 +103,10 @@ def test_a_normal_answer_with_usage_over_http(server):
     body = req["body"]
     assert body["model"] == "local-model" and body["temperature"] == 0.2 and body["top_p"] == 0.7
     assert body["messages"] == [{"role": "system", "content": "sys"}, {"role": "user", "content": "Say hello."}]
+    # a local model has no price: counted, not priced
     assert m.usage_report()["by_stage"]["goal_state"] == {"calls": 1, "tokens_in": 42, "tokens_out": 5,
-                                                          "corrections": 0}
+                                                          "corrections": 0, "cost_usd": 0.0, "unpriced_calls": 1}
+    assert m.usage_report()["unpriced_models"] == ["local-model"]
 
 
 def test_naming_over_http_with_images_and_a_corrective_retry(server):

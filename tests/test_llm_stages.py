@@ -204,7 +204,7 @@ def test_a_malformed_answer_gets_a_correction_then_succeeds(tmp_path):
     correction = m.calls[-1][1][-1]
     assert correction.role == "user" and "'loop' is not a 3D shape" in correction.text
     assert m.usage_report()["by_stage"]["name_objects"] == {"calls": 3, "tokens_in": 0, "tokens_out": 0,
-                                                             "corrections": 1}
+                                                             "corrections": 1, "cost_usd": 0.0, "unpriced_calls": 0}
 
 
 def test_after_the_corrections_the_stage_fails_naming_itself_and_quoting_the_answer(tmp_path):

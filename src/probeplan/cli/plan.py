@@ -101,6 +101,10 @@ def plan_cmd(
         if chat is None:
             raise ProbeplanError("--planner llm and --domain llm need a language model: "
                                  "give --llm openai:MODEL, record:FILE or replay:FILE")
+        if out is not None:
+            from ..llm.transcript import Transcript
+
+            chat.transcript = Transcript(out)          # every call, as in a run folder (docs/llm.md)
     try:
         config = PlanningConfig(planner or DEFAULT_PLANNER, domain=domain, chat=chat, max_replans=max_replans,
                                 timeout=timeout, check_pddl=True)
@@ -112,6 +116,14 @@ def plan_cmd(
     if out is not None:
         outcome.write(out)
     data = outcome.to_dict(usage)
+    if chat is not None:
+        data["warnings"] += chat.warnings
+        left = chat.unused_answers()
+        if left:
+            data["warnings"].append(f"{chat.spec}: {sum(left.values())} answer(s) of the cassette were never used ("
+                                    + ", ".join(f"{k}: {v}" for k, v in left.items()) + ")")
+        if chat.transcript is not None:
+            data["files"]["llm_transcript"] = str(chat.transcript.path)
     emit(data, as_json, _show_plan)
     if not data["valid"]:
         raise typer.Exit(1)

@@ -236,6 +236,17 @@ def markdown_tables(text: str) -> list[Table]:
     return tables
 
 
+def known_name(written: str, names: Sequence[str]) -> str:
+    """``written`` as one of ``names`` when its normalised form is one (``White_3d_Cuboid``), else as written."""
+    if written in names:
+        return written
+    try:
+        normal = normalize_name(written)
+    except ParseFailure:
+        return written
+    return normal if normal in names else written
+
+
 def parse_goal_table(text: str, names: Sequence[str]) -> Table:
     """The goal table that lists exactly ``names``, one row each, with at least one state column."""
     tables = markdown_tables(text)
@@ -250,7 +261,7 @@ def parse_goal_table(text: str, names: Sequence[str]) -> Table:
         if len(t.header) < 2 + (t.column("index", "#", "idx") is not None):
             problems.append("the table has no state column")
             continue
-        listed = [_unquote(r[col]) for r in t.rows]
+        listed = [known_name(_unquote(r[col]), names) for r in t.rows]
         for r, n in zip(t.rows, listed):
             r[col] = n
         missing = [n for n in names if n not in listed]

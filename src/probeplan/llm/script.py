@@ -24,7 +24,7 @@ from typing import Sequence
 from ..domain.python_render import ACTION_CLASS_HEADER
 from ..instance.describe import INIT_HEADER
 from ..model import Primitive, Property, SceneObject
-from .parsing import ParseFailure, main_block, normalize_name, source_of
+from .parsing import ParseFailure, known_name, main_block, source_of
 
 BASE_FIELDS = ("index", "name", "color", "shape", "object_type", "in_bin")
 ACTION_METHODS = tuple(p.value for p in Primitive)
@@ -154,17 +154,6 @@ def _kwargs(call: ast.Call) -> dict[str, object]:
     return out
 
 
-def _scene_name(written: str, names: Sequence[str]) -> str:
-    """The scene's name for the name an answer wrote: itself, or its normalised form (``Red_3d_Cuboid``)."""
-    if written in names:
-        return written
-    try:
-        normal = normalize_name(written)
-    except ParseFailure:
-        return written
-    return normal if normal in names else written
-
-
 def check_instantiations(code: str, objects: Sequence[SceneObject], schema: ObjectSchema) -> str:
     """The initial-state answer: one ``Object(...)`` per scene object, identified by its ``name=``
     whatever the variable or the order; only fields the Object class has; every required field given;
@@ -188,7 +177,7 @@ def check_instantiations(code: str, objects: Sequence[SceneObject], schema: Obje
         kw = _kwargs(node.value)
         if not isinstance(kw.get("name"), str) or not kw["name"]:
             raise ParseFailure(f"{var} has no name=...; every Object needs the object's name, so it can be told apart")
-        name = _scene_name(str(kw["name"]), names)
+        name = known_name(str(kw["name"]), names)
         if name in found:
             raise ParseFailure(f"{name} is instantiated twice ({found[name][0]} and {var}); "
                                "write exactly one Object per object")
