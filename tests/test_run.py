@@ -180,13 +180,18 @@ def test_bad_input_from_the_installed_command_has_no_traceback(tmp_path):
 
 
 def test_a_replay_cassette_that_runs_out_names_the_stage(tmp_path, cli):
+    """A stage that fails is not bad input: exit 4, one line naming the stage, run.json and the report written."""
     short = {"format": "probeplan-cassette/1", "responses": {"name_objects": ["a scene"]}}
     (tmp_path / "short.json").write_text(json.dumps(short))
     code, out, err = cli("run", "--instance", "15", "--naming", "llm", "--llm",
                          f"replay:{tmp_path / 'short.json'}", "--out", str(tmp_path / "out"),
                          "--kb", str(tmp_path / "kb.sqlite"), "--quiet")
     lines = [line for line in err.splitlines() if line.strip()]
-    assert code == 2 and len(lines) == 1 and "name_objects" in lines[0], err
+    assert code == 4 and len(lines) == 1 and "name_objects" in lines[0], err
+    assert lines[0].startswith("probeplan: error: stage name_objects:") and out == ""
+    d = json.loads((tmp_path / "out" / "run.json").read_text())
+    assert (d["status"], d["failed_stage"], d["llm_calls"]) == ("failed", "name_objects", 1)
+    assert (tmp_path / "out" / "report.html").is_file() and (tmp_path / "out" / "report.md").is_file()
 
 
 def test_a_scene_file_with_a_repeated_object(tmp_path, cli):
