@@ -1,19 +1,23 @@
 # Two commands set everything up on a fresh machine: `make demo` and `make test`.
-# Both depend on `setup`, which is idempotent.
+# `make demo` needs only `setup` (the package and what the main job uses); `make test` also installs the
+# test extras (pytest, the gates, Ray, and torch/transformers for the vision tests). Both are idempotent.
 
 VENV    ?= .venv
 PYTHON  ?= python3
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.probeplan-installed
+TSTAMP  := $(VENV)/.probeplan-test-installed
 # Debian packages the headless renderer needs (EGL through Mesa, on the CPU), and bubblewrap for the
 # plan-script sandbox's private root.
 DEBS    := libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libglvnd0 util-linux bubblewrap
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: setup debs bytecode demo test bench clean
+.PHONY: setup setup-test debs bytecode demo gates test bench clean
 
 setup: debs $(STAMP) bytecode
+
+setup-test: setup $(TSTAMP)
 
 debs:
 	@missing=""; for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
@@ -26,8 +30,12 @@ debs:
 $(STAMP): pyproject.toml
 	@[ -x $(PY) ] || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test]'
+	$(PY) -m pip install -q -e .
 	@touch $(STAMP)
+
+$(TSTAMP): $(STAMP) pyproject.toml
+	$(PY) -m pip install -q -e '.[test]'
+	@touch $(TSTAMP)
 
 # An editable install leaves the package's own modules uncompiled, and a shell that sets
 # PYTHONDONTWRITEBYTECODE never caches them: every `probeplan` would compile them again (about 0.7 s
@@ -42,12 +50,18 @@ demo: setup
 	rm -rf out/demo
 	$(VENV)/bin/probeplan run --instance 15 --kb out/demo/kb.sqlite --out out/demo
 
-test: setup
+# Lint, types and the import-layer contract (pyproject.toml: [tool.ruff], [tool.mypy], [tool.importlinter]).
+gates: setup-test
+	$(VENV)/bin/ruff check --quiet src tests examples
+	$(VENV)/bin/mypy
+	$(VENV)/bin/lint-imports --no-logo
+
+test: gates
 	@$(PY) -m pytest -q; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; exit 0; fi; exit $$rc
 
-bench: setup
+bench: setup-test
 	$(VENV)/bin/probeplan bench all --trials 10 --out out/bench
 
 clean:
-	rm -rf $(VENV) out .pytest_cache
+	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache .import_linter_cache

@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+import os
 import sys
+import tempfile
 
 import pytest
+
+# The measured prober reads the user's own calibration when there is one (calibrate probing --install);
+# the tests always use the thresholds bundled with the package, unless a test writes this file itself.
+os.environ["PROBEPLAN_THRESHOLDS"] = os.path.join(tempfile.mkdtemp(prefix="probeplan-tests-"), "thresholds.yaml")
 
 
 @pytest.fixture

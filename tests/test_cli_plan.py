@@ -33,7 +33,7 @@ def test_plan_scene_writes_script_and_pddl(cli, tmp_path):
                      "  - {name: red_3D_cuboid, properties: [is_plastic]}\n"
                      "  - {name: yellow_2D_rectangle, properties: [is_foldable]}\n")
     out_dir = tmp_path / "out"
-    code, out, _ = cli("plan", "--scene", str(scene), "--json", "--out", str(out_dir),
+    code, out, _ = cli("plan", "--task", str(scene), "--json", "--out", str(out_dir),
                        "--planner", "fast-downward")
     d = json.loads(out)
     assert code == 0 and d["valid"] and d["planner"] == "fast-downward"
@@ -84,9 +84,10 @@ def test_bench_planner(cli):
 
 @pytest.mark.parametrize("args, message", [
     (["plan", "--instance", "39"], "unknown instance 39"),
-    (["plan"], "exactly one of --instance N or --scene FILE"),
-    (["plan", "--instance", "1", "--scene", "x.yaml"], "exactly one of"),
-    (["plan", "--scene", "/nonexistent/scene.yaml"], "cannot read scene file"),
+    (["plan"], "exactly one of --instance N or --task FILE"),
+    (["plan", "--instance", "1", "--task", "x.yaml"], "exactly one of"),
+    (["plan", "--task", "/nonexistent/task.yaml"], "cannot read task file"),
+    (["plan", "--task", "a.yaml", "--scene", "b.yaml"], "not both"),
     (["plan", "--instance", "1", "--planner", "nope"], "unknown planner 'nope'"),
     (["validate", "/nonexistent/plan.py"], "cannot read script /nonexistent/plan.py: no such file"),
     (["validate", str(SCRIPTS / "paper_c1_instance15.py"), "--goal", "/nonexistent/goal.md"], "cannot read goal"),
@@ -111,7 +112,7 @@ def test_bad_input_is_one_line_and_exit_2(cli, args, message):
 def test_bad_scene_files_are_one_line_and_exit_2(cli, tmp_path, scene, message):
     path = tmp_path / "scene.json"
     path.write_text(json.dumps(scene))
-    code, _, err = cli("plan", "--scene", str(path))
+    code, _, err = cli("plan", "--task", str(path))
     assert code == 2 and err.count("\n") == 1 and message in err
 
 
@@ -119,6 +120,16 @@ def test_the_installed_command_prints_no_traceback(tmp_path):
     exe = Path(sys.executable).with_name("probeplan")
     bad = tmp_path / "bad.yaml"
     bad.write_text("objects: [ {name: x\n")
-    proc = subprocess.run([str(exe), "plan", "--scene", str(bad)], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run([str(exe), "plan", "--task", str(bad)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
-    assert proc.stderr.startswith("probeplan: error: scene file") and proc.stderr.count("\n") == 1
+    assert proc.stderr.startswith("probeplan: error: task file") and proc.stderr.count("\n") == 1
+
+
+def test_the_old_scene_option_of_plan_still_reads_a_task_file(cli, tmp_path):
+    path = tmp_path / "task.yaml"
+    path.write_text("objects: [{name: black_1D_line, properties: [is_bendable]}]\n")
+    code, out, err = cli("plan", "--scene", str(path), "--json")
+    assert code == 0 and json.loads(out)["plan"] == ["bend black_1D_line", "pick black_1D_line", "place black_1D_line"]
+    assert err.count("\n") == 1 and "--scene is deprecated" in err and "--task FILE" in err
+    code, out, _ = cli("plan", "--help")
+    assert code == 0 and "--task" in out and "--scene" not in out

@@ -1,4 +1,4 @@
-"""The instance descriptor, goal tables and scene files."""
+"""The instance descriptor, goal tables and task files."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 
 from probeplan import dataset
 from probeplan.domain import compile_domain
-from probeplan.instance import describe_instance, is_pack_all, load_scene, parse_goal_table, parse_scene
+from probeplan.instance import describe_instance, is_pack_all, load_task, parse_goal_table, parse_task
 from probeplan.model import ProbeplanError, Property, Task
 
 PAPER_GOAL_TABLE = """### 1. Goal Table
@@ -85,12 +85,12 @@ def test_scene_files_in_yaml_and_json(tmp_path):
     y.write_text("instruction: Pack all the objects.\nobjects:\n"
                  "  - {name: black_1D_line, properties: [is_bendable]}\n"
                  "  - {name: red_3D_cuboid, properties: [plastic]}\n")
-    task = load_scene(y)
+    task = load_task(y)
     assert [o.name for o in task.objects] == ["black_1D_line", "red_3D_cuboid"]
     assert task.objects[1].properties == {Property.PLASTIC}
     j = tmp_path / "s.json"
     j.write_text(json.dumps({"objects": [{"name": "yellow_2D_rectangle", "properties": ["is_foldable"]}]}))
-    assert load_scene(j).instruction == "Pack all the objects."
+    assert load_task(j).instruction == "Pack all the objects."
 
 
 @pytest.mark.parametrize("data, message", [
@@ -107,17 +107,17 @@ def test_scene_files_in_yaml_and_json(tmp_path):
 ])
 def test_bad_scenes_are_refused_with_the_reason(data, message):
     with pytest.raises(ProbeplanError, match=message):
-        parse_scene(data)
+        parse_task(data)
 
 
 def test_unreadable_or_malformed_scene_files(tmp_path):
-    with pytest.raises(ProbeplanError, match="cannot read scene file"):
-        load_scene(tmp_path / "missing.yaml")
+    with pytest.raises(ProbeplanError, match="cannot read task file"):
+        load_task(tmp_path / "missing.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("objects: [ {name: x\n")
     with pytest.raises(ProbeplanError, match="not valid YAML"):
-        load_scene(bad)
+        load_task(bad)
     badj = tmp_path / "bad.json"
     badj.write_text("{")
     with pytest.raises(ProbeplanError, match="not valid JSON"):
-        load_scene(badj)
+        load_task(badj)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import copy
 import os
+from importlib import resources
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -323,3 +325,30 @@ def test_half_grasp_without_change_is_inconclusive_not_rigid():
     assert classify({**feats, "grippers_closed": 2.0}, Dimension.D2, T)[0] is Property.RIGID
     # pushing holds nothing
     assert classify({**feats, "grippers_closed": 0.0, "grippers_needed": 0.0}, Dimension.D3, T)[0] is Property.RIGID
+
+
+def test_install_writes_the_user_file_the_prober_then_reads_and_show_tells_which(tmp_path, monkeypatch, cli):
+    import json
+
+    from probeplan.reasoner.probing import measured
+
+    user = tmp_path / "config" / "thresholds.yaml"
+    monkeypatch.setenv("PROBEPLAN_THRESHOLDS", str(user))
+    bundled = Thresholds.load()
+    code, out, _ = cli("calibrate", "probing", "--show", "--json")
+    shown = json.loads(out)
+    assert code == 0 and shown["file"] == measured.BUNDLED and not shown["user_file_in_use"]
+    assert shown["thresholds"] == {"change_during": bundled.change, "residual": bundled.residual}
+
+    monkeypatch.setattr(cal, "collect", lambda seeds, workers=1, on_done=None: (list(SYNTHETIC), []))
+    package_file = Path(str(resources.files("probeplan.reasoner.probing").joinpath("thresholds.yaml")))
+    before = package_file.read_bytes()
+    code, out, _ = cli("calibrate", "probing", "--seeds", "3", "--out", str(tmp_path / "cal"), "--install", "--json", "-q")
+    assert code == 0 and json.loads(out)["files"]["installed"] == str(user)
+    assert package_file.read_bytes() == before                       # the installed package is never written
+    t = Thresholds.load()
+    assert t.source == str(user) and (t.change, t.residual) == (pytest.approx(0.16), pytest.approx(0.31))
+    code, out, _ = cli("calibrate", "probing", "--show")
+    assert code == 0 and "your calibration" in out and str(user) in out and "probeplan calibrate probing" in out
+    code, _, err = cli("calibrate", "probing")
+    assert code == 2 and "give --out DIR (or --show)" in err

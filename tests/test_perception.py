@@ -44,7 +44,7 @@ def mixed():
 
 def test_every_object_is_found_once_and_named(mixed):
     assert len(mixed.objects) == len(MIXED)
-    for kind, size, rgb, x, y, yaw, a, name in MIXED:
+    for kind, _size, _rgb, x, y, _yaw, _a, name in MIXED:
         o = by_position(mixed, x, y)
         assert o.name == name, (kind, o.measurements)
         assert np.hypot(o.position[0] - x, o.position[1] - y) < 0.01
@@ -70,7 +70,7 @@ def test_heights_and_footprints_are_metric(mixed):
 
 def test_boxes_contain_each_object_in_both_views(mixed):
     cams = mixed.views.cameras
-    for kind, size, rgb, x, y, yaw, a, name in MIXED:
+    for _kind, _size, _rgb, x, y, _yaw, _a, name in MIXED:
         o = by_position(mixed, x, y)
         h = o.height / 2
         for view, box in (("top", o.top_box), ("side", o.side_box)):

@@ -49,7 +49,7 @@ def test_paper_instances_are_found_and_named(lab, instance, seed):
                     truth_positions=[o.position for o in layout], keys=[o.spec for o in layout], max_distance=0.02)
     assert s.detection_ok, (s.missed, s.phantoms, p.names)
     assert [o.predicted for o in s.objects] == [o.truth for o in s.objects]
-    for found, laid in zip(sorted(p.objects, key=lambda o: o.position), sorted(layout, key=lambda o: o.position)):
+    for found, _laid in zip(sorted(p.objects, key=lambda o: o.position), sorted(layout, key=lambda o: o.position)):
         ObjectName.parse(found.name)
         assert found.top_box is not None and found.side_box is not None
 

@@ -13,7 +13,7 @@ import re
 from collections import Counter
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Iterable
+from typing import Any, Iterable
 
 
 class ProbeplanError(Exception):
@@ -218,7 +218,7 @@ class SceneObject:
     def has(self, prop: Property) -> bool:
         return prop in self.properties
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"name": self.name, "properties": sorted(p.value for p in self.properties)}
 
 
@@ -288,7 +288,7 @@ class Task:
         if not self.objects:
             raise ProbeplanError("the task has no objects")
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"instruction": self.instruction, "objects": [o.to_dict() for o in self.objects]}
 
 

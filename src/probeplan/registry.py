@@ -7,7 +7,9 @@ listing or choosing a backend never loads the others, and no module has to be
 imported for its side effects.
 
 A registry refuses a name given twice, whether by this package, by a
-``@registry.register`` decorator or by another package. Other packages add
+``@registry.register`` decorator or by another package (the entry points of
+other packages are read when the names are listed, or when a name this
+package does not define is asked for). Other packages add
 backends without touching this one through an entry-point group (the
 registry's ``group``, e.g. ``probeplan.planners``)::
 
@@ -21,6 +23,7 @@ the backend; see the README's "Adding a backend" for a complete example.
 from __future__ import annotations
 
 import importlib
+from functools import lru_cache
 from importlib import metadata
 from typing import Any, Callable, Generic, TypeVar
 
@@ -36,6 +39,13 @@ GROUPS = {
     "detector": "probeplan.detectors",
     "prober": "probeplan.probers",
 }
+
+
+@lru_cache(maxsize=1)
+def _entry_points() -> dict[str, list[metadata.EntryPoint]]:
+    """Every installed package's entry points in probeplan's groups, read once per process."""
+    everything = metadata.entry_points()
+    return {group: list(everything.select(group=group)) for group in GROUPS.values()}
 
 
 class DuplicateName(ProbeplanError):
@@ -102,7 +112,7 @@ class Registry(Generic[T]):
             return
         self._scanned = True
         assert self.group is not None
-        for ep in metadata.entry_points(group=self.group):
+        for ep in _entry_points().get(self.group, []):
             dist = ep.dist.name if ep.dist is not None else "an installed package"
             self.declare(ep.name, ep.value, origin=f"{dist} (entry point {self.group})")
 
@@ -111,11 +121,19 @@ class Registry(Generic[T]):
         return sorted(set(self._targets) | set(self._factories))
 
     def __contains__(self, name: object) -> bool:
-        return isinstance(name, str) and name in self.names()
+        if not isinstance(name, str):
+            return False
+        if name in self._factories or name in self._targets:
+            return True
+        return name in self.names()
 
     def factory(self, name: str) -> Callable[..., T]:
-        """The factory registered as ``name``, imported now if it was not yet."""
-        self._scan()
+        """The factory registered as ``name``, imported now if it was not yet.
+
+        The entry points of other packages are read only for a name this package does not define.
+        """
+        if name not in self._factories and name not in self._targets:
+            self._scan()
         if name in self._factories:
             return self._factories[name]
         target = self._targets.get(name)

@@ -16,15 +16,17 @@ import tempfile
 import time
 import traceback
 from contextlib import nullcontext
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from ..model import ProbeplanError
-from .benchmark import Benchmark, Summary, SweepOptions, get_benchmark
+from .benchmark import SweepOptions, get_benchmark
 from .cassettes import check_sweep_llm
 from .environment import environment
 from .executors import executors
 from .store import TrialStore
+from .sweep import BenchmarkRun, SweepResult
 from .trial import Trial, record
 
 
@@ -102,71 +104,26 @@ def llm_cost_table(records: list[dict]):
     return table, {method: {**m, "cost_usd": round(m["cost_usd"], 6)} for method, m in by_method.items()}
 
 
-@dataclass
-class BenchmarkRun:
-    benchmark: Benchmark
-    trials: list[Trial]
-    records: list[dict] = field(default_factory=list)
-    summary: Summary | None = None
-    skipped_reason: str = ""           # set when the benchmark could not run at all
-    ran: int = 0                       # trials run by this invocation
-    reused: int = 0                    # trials found finished in the store
-    trial_time_s: float = 0.0          # sum of the wall time of the trials run now
-
-    @property
-    def failed(self) -> list[dict]:
-        return [r for r in self.records if r.get("status") != "ok"]
-
-
-@dataclass
-class SweepResult:
-    out_dir: Path
-    options: SweepOptions
-    runs: list[BenchmarkRun]
-    environment: dict
-    command: str
-    wall_s: float
-    files: list[Path] = field(default_factory=list)
-
-    @property
-    def failed(self) -> int:
-        return sum(len(r.failed) for r in self.runs)
-
-    def to_dict(self) -> dict:
-        return {
-            "out_dir": str(self.out_dir),
-            "command": self.command,
-            "wall_s": round(self.wall_s, 2),
-            "options": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(self.options).items()},
-            "environment": self.environment,
-            "benchmarks": {
-                r.benchmark.name: {
-                    "trials": len(r.trials), "ran": r.ran, "reused": r.reused, "failed": len(r.failed),
-                    "trial_time_s": round(r.trial_time_s, 2), "skipped_reason": r.skipped_reason,
-                    "errors": sorted({f["error"] for f in r.failed})[:10],
-                    **(r.summary.to_dict() if r.summary else {}),
-                } for r in self.runs},
-            "files": [str(p) for p in self.files],
-        }
-
-
-def _progress(enabled: bool):
+def _progress(enabled: bool, console: Any = None):
     if not enabled:
         return nullcontext(None)
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
         TimeRemainingColumn
 
-    from ..cli.common import console
+    if console is None:
+        from rich.console import Console
 
+        console = Console(stderr=True)
     return Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
                     TimeElapsedColumn(), TextColumn("eta"), TimeRemainingColumn(), console=console)
 
 
 def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: str = "local",
               workers: int | None = None, address: str | None = None, command: str = "",
-              progress: bool = True, skip_unavailable: bool = False) -> SweepResult:
+              progress: bool = True, console: Any = None, skip_unavailable: bool = False) -> SweepResult:
     """Run the benchmarks ``names`` and write their outputs to ``out_dir``.
 
+    ``console`` (a rich console) is where the progress bar is drawn (default: a new one on stderr).
     ``skip_unavailable`` (``bench all``) reports a benchmark whose stage is not installed
     as not run instead of failing the whole sweep.
     """
@@ -201,7 +158,7 @@ def run_sweep(names: list[str], opts: SweepOptions, out_dir: Path, *, executor: 
                 else:
                     jobs.append((type(run.benchmark).__module__, run.benchmark.name, opts, t, os.getpid()))
         by_bench = {r.benchmark.name: r for r in runs}
-        with _progress(progress) as bar:
+        with _progress(progress, console) as bar:
             tasks = {}
             if bar is not None:
                 for r in runs:

@@ -12,7 +12,7 @@ from ..fileio import write_atomically
 from .trial import TRIAL_FIELDS
 
 if TYPE_CHECKING:
-    from .harness import BenchmarkRun, SweepResult
+    from .sweep import BenchmarkRun, SweepResult
 
 
 def _cell(value) -> str | int | float:

@@ -8,7 +8,7 @@ from .benchmark import Table
 from .paper import paper_results
 
 if TYPE_CHECKING:
-    from .harness import SweepResult
+    from .sweep import SweepResult
 
 
 def fmt(value: Any) -> str:

@@ -1,6 +1,7 @@
 """The ``probeplan`` command line.
 
-Each command group lives in its own module and registers itself on :data:`app`.
+Each command group lives in its own module and registers itself on :data:`app` (defined in
+:mod:`.app`, which the command modules import; none of them imports this package).
 Heavy libraries (MuJoCo, unified-planning, the openai SDK) are imported inside
 the commands, so ``probeplan --help`` stays fast.
 """
@@ -12,25 +13,7 @@ import sys
 import typer
 
 from ..model import ProbeplanError
-from . import conventions
-
-conventions.install()
-
-app = typer.Typer(
-    name="probeplan",
-    help="Learn the physical properties of unseen objects by acting on them, then plan with them.",
-    no_args_is_help=True,
-    add_completion=True,
-    pretty_exceptions_enable=False,
-)
-
-@app.command()
-def version() -> None:
-    """Print the probeplan version."""
-    from .. import __version__
-
-    print(__version__)
-
+from .app import app
 
 # Command modules; importing one registers its commands on ``app``.
 from . import bench as _bench  # noqa: E402,F401  (first: others add to bench_app)

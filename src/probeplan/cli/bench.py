@@ -16,7 +16,7 @@ from typing import Annotated, Optional, get_type_hints
 import typer
 
 from ..model import ProbeplanError
-from . import app
+from .app import app
 
 bench_app = typer.Typer(help="Benchmarks: speed, memory and the paper's evaluation.", no_args_is_help=True)
 app.add_typer(bench_app, name="bench")
@@ -109,7 +109,8 @@ def _run(names: list[str], *, trials: int, instances: str | None, methods: str |
                         instances=parse_int_list(instances, "instances", 1, 38),
                         objects=object_ids, objects_dir=objects_dir, llm=llm)
     result = run_sweep(names, opts, out, executor=executor, workers=workers, address=address,
-                       command=_command_line(), progress=not quiet, skip_unavailable=skip_unavailable)
+                       command=_command_line(), progress=not quiet, console=console,
+                       skip_unavailable=skip_unavailable)
     summary = result.to_dict()
     emit(summary, as_json, _show)
     if result.failed:

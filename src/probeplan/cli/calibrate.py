@@ -10,12 +10,13 @@ from __future__ import annotations
 import shlex
 import time
 from pathlib import Path
+from typing import Optional
 
 import typer
 
 from ..fileio import write_atomically
 from ..model import ProbeplanError
-from . import app
+from .app import app
 from .bench import parse_int_list
 from .common import console, dumps, emit
 
@@ -25,23 +26,28 @@ app.add_typer(calibrate_app, name="calibrate")
 
 @calibrate_app.command("probing")
 def probing_cmd(
-    out: Path = typer.Option(..., "--out", "-o", metavar="DIR",
-                             help="Directory for thresholds.yaml, features.csv and calibration.json."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR", show_default=False,
+                                       help="Directory for thresholds.yaml, features.csv and calibration.json."),
     seeds: str = typer.Option("1-10", "--seeds", metavar="LIST", help="Scene seeds, e.g. 1-10 or 1,4,9."),
     workers: int = typer.Option(1, "--workers", "-w", metavar="N", min=1, help="Parallel probes (each its own process)."),
     install: bool = typer.Option(False, "--install",
-                                 help="Also replace the thresholds bundled with the package by the new ones."),
+                                 help="Also make the new thresholds the ones the prober uses (your user file; "
+                                      "see --show)."),
+    show: bool = typer.Option(False, "--show", help="Show the thresholds the prober uses now, and from which file."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ) -> None:
     """Probe the paper's 14 objects on each seed and choose the measured prober's thresholds."""
-    from importlib import resources
-
+    if show:
+        _show_thresholds(as_json)
+        return
+    if out is None:
+        raise ProbeplanError("calibrate probing: give --out DIR (or --show)")
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from ..dataset import paper_objects
     from ..reasoner.probing import calibration as cal
-    from ..reasoner.probing.measured import THRESHOLDS_FILE
+    from ..reasoner.probing.measured import THRESHOLDS_FILE, user_thresholds_path
 
     seed_list = list(parse_int_list(seeds, "seeds", 0, 10**9))
     if not seed_list:
@@ -66,12 +72,15 @@ def probing_cmd(
 
     out.mkdir(parents=True, exist_ok=True)
     text = cal.thresholds_text(thresholds, splits, command, seed_list, failures)
-    (out / THRESHOLDS_FILE).write_text(text)
+    write_atomically(out / THRESHOLDS_FILE, text)
     cal.write_features_csv(samples, out / "features.csv")
     installed = None
     if install:
-        installed = Path(str(resources.files("probeplan.reasoner.probing").joinpath(THRESHOLDS_FILE)))
-        write_atomically(installed, text)     # the prober reads this file: never leave half of it
+        installed = user_thresholds_path()
+        try:
+            write_atomically(installed, text)     # the prober reads this file: never leave half of it
+        except OSError as e:
+            raise ProbeplanError(f"cannot write {installed}: {e.strerror or e}") from None
     result = {
         "command": command,
         "seeds": seed_list,
@@ -85,7 +94,7 @@ def probing_cmd(
                   "report": str(out / "calibration.json"), "installed": str(installed) if installed else None},
         "wall_time_s": round(time.perf_counter() - t0, 1),
     }
-    (out / "calibration.json").write_text(dumps(result) + "\n")
+    write_atomically(out / "calibration.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
         console.print(f"calibrated on {r['probes']} probes of objects 1–14 (seeds {seeds}) "
@@ -100,3 +109,33 @@ def probing_cmd(
         console.print(f"  wrote {r['files']['thresholds']}" + (f" and {installed}" if installed else ""), soft_wrap=True)
 
     emit(result, as_json, human)
+
+
+def _show_thresholds(as_json: bool) -> None:
+    """What ``calibrate probing --show`` prints: the thresholds in use, their file, and how they were fitted."""
+    from ..reasoner.probing.measured import BUNDLED, Thresholds, user_thresholds_path
+
+    t = Thresholds.load()
+    user = user_thresholds_path()
+    header: list[str] = []
+    if t.source != BUNDLED:
+        header = [line[2:] for line in Path(t.source).read_text().splitlines() if line.startswith("# ")]
+    else:
+        from importlib import resources
+
+        text = resources.files("probeplan.reasoner.probing").joinpath("thresholds.yaml").read_text()
+        header = [line[2:] for line in text.splitlines() if line.startswith("# ")]
+    data = {"thresholds": {"change_during": t.change, "residual": t.residual}, "file": t.source,
+            "user_file": str(user), "user_file_in_use": t.source == str(user), "written_by": header}
+
+    def human(d: dict) -> None:
+        where = "your calibration" if d["user_file_in_use"] else "the thresholds bundled with probeplan"
+        print(f"thresholds in use ({where}): change_during {d['thresholds']['change_during']:g}, "
+              f"residual {d['thresholds']['residual']:g}")
+        print(f"file: {d['file']}")
+        for line in d["written_by"]:
+            print(f"  {line}")
+        if not d["user_file_in_use"]:
+            print(f"calibrate probing --install writes {d['user_file']}, which is then used instead")
+
+    emit(data, as_json, human)

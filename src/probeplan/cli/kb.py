@@ -22,7 +22,7 @@ import typer
 from ..fileio import write_atomically
 from ..knowledge import ENV_VAR, Entry, KnowledgeBase, Provenance, resolve_kb_path
 from ..model import ObjectName, ProbeplanError
-from . import app
+from .app import app
 from .common import dumps, emit
 
 #: The ``--kb PATH`` option, for every command that reads or writes the knowledge base.

@@ -10,7 +10,7 @@ import typer
 
 from ..images import save_png
 from ..model import ProbeplanError
-from . import app
+from .app import app
 from .bench import bench_app
 from .common import console, emit
 

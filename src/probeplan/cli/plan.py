@@ -6,36 +6,49 @@ Exit codes: 0 when the plan is valid (``plan``) or the script succeeds
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
 from ..model import ProbeplanError, Task
-from . import app
+from .app import app
 from .bench import bench_app
 from .common import emit
 
 JsonOption = Annotated[bool, typer.Option("--json", help="Print the result as JSON.")]
 InstanceOption = Annotated[Optional[int], typer.Option(
     "--instance", metavar="N", show_default=False, help="Paper instance 1–38, with ground-truth properties.")]
-SceneOption = Annotated[Optional[Path], typer.Option(
-    "--scene", metavar="FILE", show_default=False,
-    help="Scene file (YAML or JSON): {instruction: ..., objects: [{name: ..., properties: [...]}, ...]}.")]
+TaskOption = Annotated[Optional[Path], typer.Option(
+    "--task", metavar="FILE", show_default=False,
+    help="Task file (YAML or JSON) of objects with known properties: "
+         "{instruction: ..., objects: [{name: ..., properties: [...]}, ...]}.")]
+#: The old name of --task, still read (run --scene is a different format: lab objects to probe).
+OldSceneOption = Annotated[Optional[Path], typer.Option("--scene", metavar="FILE", hidden=True, show_default=False)]
 TimeoutOption = Annotated[float, typer.Option(
     "--timeout", metavar="S", help="Wall-clock limit for running a script in the sandbox.")]
 
 
-def _task(instance: int | None, scene: Path | None) -> Task:
-    if (instance is None) == (scene is None):
-        raise ProbeplanError("give exactly one of --instance N or --scene FILE")
+def _task(instance: int | None, task: Path | None, old_scene: Path | None = None) -> Task:
+    if old_scene is not None:
+        if task is not None:
+            raise ProbeplanError("give --task FILE (--scene is its old name), not both")
+        task = old_scene
+    if (instance is None) == (task is None):
+        raise ProbeplanError("give exactly one of --instance N or --task FILE")
     if instance is not None:
         from .. import dataset
 
         return dataset.instance_task(instance)
-    from ..instance import load_scene
+    from ..instance import load_task
 
-    return load_scene(scene)
+    assert task is not None
+    loaded = load_task(task)
+    if old_scene is not None:       # after reading it: a bad file is still one line
+        print("probeplan: note: --scene is deprecated here; the file is a task file, give it as --task FILE",
+              file=sys.stderr)
+    return loaded
 
 
 def _show_plan(d: dict) -> None:
@@ -60,7 +73,8 @@ def _show_plan(d: dict) -> None:
 @app.command("plan")
 def plan_cmd(
     instance: InstanceOption = None,
-    scene: SceneOption = None,
+    task_file: TaskOption = None,
+    old_scene: OldSceneOption = None,
     planner: Annotated[Optional[str], typer.Option(
         "--planner", metavar="NAME", show_default=False,
         help="Planner to use (default: fast-downward-opt), or llm.")] = None,
@@ -80,7 +94,7 @@ def plan_cmd(
     max_replans: Annotated[int, typer.Option("--max-replans", metavar="N", help="Replanning rounds at most.")] = 5,
     as_json: JsonOption = False,
 ) -> None:
-    """Plan a paper instance or a scene, and validate the plan (PDDL and script; with a model, replanning)."""
+    """Plan a paper instance or a task file, and validate the plan (PDDL and script; with a model, replanning)."""
     from ..fileio import check_output_dir
     from ..planning import DEFAULT_PLANNER, PlanningConfig, solve
     from ..validation import check_timeout
@@ -90,7 +104,7 @@ def plan_cmd(
         raise ProbeplanError(f"--max-replans {max_replans}: must be 0 or more")
     if out is not None:
         check_output_dir(out)
-    task = _task(instance, scene)
+    task = _task(instance, task_file, old_scene)
     if domain not in ("offline", "llm"):
         raise ProbeplanError(f"unknown --domain {domain!r} (offline or llm)")
     chat = None
@@ -166,16 +180,18 @@ def validate_cmd(
     instance: Annotated[Optional[int], typer.Option(
         "--instance", metavar="N", show_default=False,
         help="Judge the plan against paper instance N (default: the objects the script declares).")] = None,
-    scene: Annotated[Optional[Path], typer.Option(
-        "--scene", metavar="FILE", show_default=False,
-        help="Judge the plan against this scene's objects and properties.")] = None,
+    task_file: Annotated[Optional[Path], typer.Option(
+        "--task", metavar="FILE", show_default=False,
+        help="Judge the plan against this task file's objects and properties.")] = None,
+    old_scene: OldSceneOption = None,
     as_json: JsonOption = False,
 ) -> None:
     """Run a plan script in the sandbox, then judge the steps it printed against the task's domain."""
     from ..validation import TrustedWorld, check_timeout, validate_script_file
 
     check_timeout(timeout)
-    world = TrustedWorld.from_task(_task(instance, scene)) if instance is not None or scene is not None else None
+    given = instance is not None or task_file is not None or old_scene is not None
+    world = TrustedWorld.from_task(_task(instance, task_file, old_scene)) if given else None
     verdict = validate_script_file(script, goal, timeout, world)
     emit(verdict.to_dict(), as_json, _show_verdict)
     if not verdict.success:
@@ -186,16 +202,17 @@ def validate_cmd(
 def export_pddl_cmd(
     out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR", help="Directory for domain.pddl and problem.pddl.")],
     instance: InstanceOption = None,
-    scene: SceneOption = None,
+    task_file: TaskOption = None,
+    old_scene: OldSceneOption = None,
     as_json: JsonOption = False,
 ) -> None:
-    """Write the domain and the problem of a paper instance or a scene as PDDL."""
+    """Write the domain and the problem of a paper instance or a task file as PDDL."""
     from ..domain import build_problem, compile_domain, write_pddl
     from ..fileio import check_output_dir
     from ..instance import describe_instance
 
     check_output_dir(out)
-    task = _task(instance, scene)
+    task = _task(instance, task_file, old_scene)
     domain = compile_domain(task)
     d, p = write_pddl(build_problem(domain, describe_instance(task, domain)), out)
     data = {"domain": str(d), "problem": str(p), "warnings": domain.warnings}
@@ -259,7 +276,7 @@ def bench_validate_cmd(
     as_json: JsonOption = False,
 ) -> None:
     """Wall-clock time of validating one plan script, sandbox start-up included (target: median <= 1 s)."""
-    from ..validation.bench import bench_validate
+    from ..planning.benchmark import bench_validate
 
     data = bench_validate(repeat, script)
 

@@ -11,7 +11,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from . import app
+from .app import app
 from .bench import bench_app
 from .kb import KbOption
 from .vision import DetectorOpt, DetectorWeightsOpt, VitWeightsOpt
@@ -81,12 +81,12 @@ def run_cmd(
     """Run the whole method on a scene: detect, name, look up or probe, plan, validate, report."""
     from ..run import RunOptions, run
     from ..run.progress import Progress, RichProgress
-    from .common import emit
+    from .common import console, emit
 
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
                          detector=detector, detector_weights=detector_weights, vit_weights=vit_weights)
-    result = run(options, Progress() if quiet else RichProgress())
+    result = run(options, Progress() if quiet else RichProgress(console))
     if result.status == "failed":
         _fail(result.to_dict(), as_json)
     emit(result.to_dict(), as_json, _show)

@@ -15,7 +15,7 @@ from typing import Annotated, Optional
 import typer
 
 from ..model import ProbeplanError
-from . import app
+from .app import app
 from .common import console, emit
 
 DetectorOpt = Annotated[str, typer.Option(

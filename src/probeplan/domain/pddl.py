@@ -6,21 +6,42 @@ package (and ``probeplan --help``) does not pay for it.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Mapping, Protocol, Sequence
 
 from ..fileio import write_atomically
-from ..model import ProbeplanError
+from ..model import ProbeplanError, SceneObject
 from .schema import Condition, Domain, Fact, Requires, SomeInBin
-
-if TYPE_CHECKING:  # pragma: no cover
-    from ..instance.describe import Instance
 
 PROBLEM_NAME = "bin_packing"
 OBJECT_TYPE = "obj"
 
 
-def up_environment():
+class _GoalRow(Protocol):
+    @property
+    def name(self) -> str: ...
+    @property
+    def states(self) -> Mapping[str, bool | None]: ...
+
+
+class _Goal(Protocol):
+    @property
+    def rows(self) -> Sequence[_GoalRow]: ...
+
+
+class InstanceLike(Protocol):
+    """What :func:`build_problem` reads of an instance (``probeplan.instance.Instance``, a layer above)."""
+
+    @property
+    def objects(self) -> Sequence[SceneObject]: ...
+    @property
+    def initial(self) -> Mapping[str, Mapping[str, bool]]: ...
+    @property
+    def goal(self) -> _Goal: ...
+
+
+def up_environment() -> Any:
     """unified-planning's global environment, with its engine credit banner switched off."""
     from unified_planning.shortcuts import get_environment
 
@@ -29,7 +50,7 @@ def up_environment():
     return env
 
 
-def build_problem(domain: Domain, instance: "Instance") -> Any:
+def build_problem(domain: Domain, instance: InstanceLike) -> Any:
     """The unified-planning ``Problem`` for ``instance`` under ``domain``.
 
     Every predicate becomes a boolean fluent (defaulting to false); actions that no
@@ -48,12 +69,12 @@ def build_problem(domain: Domain, instance: "Instance") -> Any:
         for p in domain.predicates
     }
 
-    def fact(f: Fact, o):
+    def fact(f: Fact, o: Any) -> Any:
         fl = fluents[f.predicate]
         expr = fl(o) if domain_pred[f.predicate].of_object else fl()
         return expr if f.positive else Not(expr)
 
-    def cond(c: Condition, o):
+    def cond(c: Condition, o: Any) -> Any:
         if isinstance(c, Fact):
             return fact(c, o)
         if isinstance(c, SomeInBin):
@@ -90,11 +111,11 @@ def build_problem(domain: Domain, instance: "Instance") -> Any:
                 problem.set_initial_value(fluents[pred](objects[so.name]), True)
     problem.set_initial_value(fluents["handempty"](), True)
     for row in instance.goal.rows:
-        for pred, value in row.states.items():
-            if value is None:
+        for pred, wanted in row.states.items():
+            if wanted is None:
                 continue
             g = fluents[pred](objects[row.name])
-            problem.add_goal(g if value else Not(g))
+            problem.add_goal(g if wanted else Not(g))
     problem.add_quality_metric(MinimizeSequentialPlanLength())
     return problem
 
@@ -117,3 +138,139 @@ def write_pddl(problem: Any, out_dir: Path) -> tuple[Path, Path]:
     except OSError as e:
         raise ProbeplanError(f"cannot write PDDL to {out_dir}: {e.strerror or e}") from None
     return d, p
+
+
+# ------------------------------------------------------------------------------------------------ PDDL text
+
+#: Names the PDDL text uses for itself; an object may not take one of them.
+_RESERVED = {"obj", "o", "other", PROBLEM_NAME, f"{PROBLEM_NAME}-domain", f"{PROBLEM_NAME}-problem", "total-cost",
+             "define", "domain", "requirements", "types", "constants", "predicates", "problem", "either", "number",
+             "action", "parameters", "precondition", "effect", "and", "forall", "or", "not", "imply", "exists",
+             "increase", "decrease", "objects", "init", "goal", "when", "metric", "minimize", "maximize",
+             "object", "strips", "typing", "equality", "goal0", "reach_goal0"}
+_PLAIN_NAME = re.compile(r"[a-z][a-z0-9_]*")
+
+
+def pddl_object_names(domain: Domain, instance: InstanceLike) -> dict[str, str] | None:
+    """Each object's PDDL name (its name in lower case), or None when some name would need renaming.
+
+    unified-planning's writer renames a name that is not a plain lower-case identifier, or that clashes with
+    another; :func:`render_pddl` handles only the plain case and leaves the others to that writer.
+    """
+    taken = _RESERVED | {p.name for p in domain.predicates} | {a.name for a in domain.actions}
+    names: dict[str, str] = {}
+    for o in instance.objects:
+        low = o.name.lower()
+        if not _PLAIN_NAME.fullmatch(low) or low in taken or low in names.values():
+            return None
+        names[o.name] = low
+    return names
+
+
+def render_pddl(domain: Domain, instance: InstanceLike, goal_action: bool = False) -> tuple[str, str] | None:
+    """(domain, problem) PDDL text, exactly as unified-planning's writer prints :func:`build_problem`'s problem.
+
+    Written here so that planning and writing the PDDL need not load unified-planning (about a second of
+    imports); the tests compare both texts with that writer's over many tasks. None when an object name is not
+    plain (see :func:`pddl_object_names`): :func:`pddl_texts` then asks unified-planning.
+
+    ``goal_action`` renders the form up-fast-downward hands its optimal engine: the goal becomes the
+    precondition of one more action, ``reach_goal0``, which sets a new atom ``goal0``, the only goal left
+    (the objects it names become constants of the domain).
+    """
+    names = pddl_object_names(domain, instance)
+    if names is None:
+        return None
+    preds = {p.name: p for p in domain.predicates}
+    kinds: set[str] = set()
+
+    def fact(f: Fact, o: str) -> str:
+        atom = f"({f.predicate} {o})" if preds[f.predicate].of_object else f"({f.predicate})"
+        if f.positive:
+            return atom
+        kinds.add("negative")
+        return f"(not {atom})"
+
+    def cond(c: Condition, o: str) -> str:
+        if isinstance(c, Fact):
+            return fact(c, o)
+        if isinstance(c, SomeInBin):
+            kinds.update(("existential",))
+            return f"(exists (?other - obj)\n (and (in_bin ?other) ({c.prop} ?other)))"
+        if isinstance(c, Requires):
+            kinds.add("disjunctive")
+            return f"(or {fact(c.when.negated(), o)} {cond(c.then, o)})"
+        raise TypeError(f"unknown condition {c!r}")
+
+    actions: list[str] = []
+    for schema in domain.actions:
+        if not schema.enabled:
+            continue
+        pre: list[str] = []
+        for p in schema.preconditions:
+            text = cond(p.condition, "?o")
+            if text not in pre:                 # the writer's problem keeps one copy of a repeated condition
+                pre.append(text)
+        effects = " ".join(fact(e, "?o") for e in schema.effects)
+        actions.append(f" (:action {schema.name}\n  :parameters ( ?o - obj)\n  :precondition (and {' '.join(pre)})\n"
+                       f"  :effect (and {effects} (increase (total-cost) 1)))\n")
+
+    init: list[str] = []
+    for so in instance.objects:
+        for prop in so.properties:
+            init.append(f"({prop.value} {names[so.name]})")
+        for pred, value in instance.initial[so.name].items():
+            if value:
+                init.append(f"({pred} {names[so.name]})")
+    init.append("(handempty)")
+    goals: list[str] = []
+    for row in instance.goal.rows:
+        for pred, wanted in row.states.items():
+            if wanted is None:
+                continue
+            atom = f"({pred} {names[row.name]})"
+            if not wanted:
+                kinds.add("negative")
+            text = atom if wanted else f"(not {atom})"
+            if text not in goals:
+                goals.append(text)
+
+    constants = ""
+    objects_line = f"\n   {' '.join(names[o.name] for o in instance.objects)} - obj"
+    goal_atoms = goals
+    extra_predicate = ""
+    if goal_action:
+        named = [names[o.name] for o in instance.objects if any(g.rstrip(")").endswith(" " + names[o.name])
+                                                                for g in goals)]
+        constants = f" (:constants\n   {' '.join(named)} - obj\n )\n" if named else ""
+        rest = [names[o.name] for o in instance.objects if names[o.name] not in named]
+        objects_line = f"\n   {' '.join(rest)} - obj" if rest else ""
+        actions.append(f" (:action reach_goal0\n  :parameters ()\n  :precondition (and {' '.join(goals)})\n"
+                       f"  :effect (and (goal0) (increase (total-cost) 1)))\n")
+        goal_atoms = ["(goal0)"]
+        extra_predicate = "\n             (goal0)"
+
+    requirements = " :strips :typing"
+    for kind, word in (("negative", " :negative-preconditions"), ("disjunctive", " :disjunctive-preconditions"),
+                       ("existential", " :existential-preconditions")):
+        if kind in kinds:
+            requirements += word
+    requirements += " :action-costs"
+    predicates = "\n             ".join(f"({p.name} ?o - obj)" if p.of_object else f"({p.name})"
+                                        for p in domain.predicates)
+    domain_text = (f"(define (domain {PROBLEM_NAME}-domain)\n (:requirements{requirements})\n (:types obj)\n"
+                   f"{constants} (:predicates \n             {predicates}{extra_predicate}\n )\n"
+                   f" (:functions \n             (total-cost)\n )\n" + "".join(actions) + ")\n")
+    init_text = "".join(f"\n              {i}" for i in init)
+    goal_text = "\n           ".join(goal_atoms)
+    problem_text = (f"(define (problem {PROBLEM_NAME}-problem)\n (:domain {PROBLEM_NAME}-domain)\n (:objects"
+                    f"{objects_line}\n )\n"
+                    f" (:init{init_text}\n              (= (total-cost) 0)\n )\n"
+                    f" (:goal (and \n           {goal_text}\n        )\n )\n (:metric minimize (total-cost))\n)\n")
+    return domain_text, problem_text
+
+
+def pddl_for(domain: Domain, instance: InstanceLike) -> tuple[str, str]:
+    """(domain, problem) PDDL text: :func:`render_pddl`'s, or unified-planning's writer's when names need renaming."""
+    texts = render_pddl(domain, instance)
+    return texts if texts is not None else pddl_texts(build_problem(domain, instance))

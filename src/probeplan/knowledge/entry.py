@@ -57,7 +57,7 @@ def _jsonable(o: Any) -> Any:
     raise TypeError(f"{type(o).__name__} is not JSON data")
 
 
-def normalise_evidence(evidence: Any) -> dict:
+def normalise_evidence(evidence: Any) -> dict[str, Any]:
     """Turn evidence into plain JSON data (a dict), so what is read back equals what was stored."""
     if evidence is None:
         return {}
@@ -69,7 +69,8 @@ def normalise_evidence(evidence: Any) -> dict:
         raise ProbeplanError(f"evidence is not JSON data: {e}") from None
     except RecursionError:
         raise ProbeplanError("evidence is nested too deeply") from None
-    return json.loads(text)
+    data: dict[str, Any] = json.loads(text)
+    return data
 
 
 def _parse_properties(values: Any) -> frozenset[Property]:
@@ -95,7 +96,7 @@ class Entry:
     name: str
     properties: frozenset[Property]
     provenance: Provenance = Provenance.MANUAL
-    evidence: dict = field(default_factory=dict)
+    evidence: dict[str, Any] = field(default_factory=dict)
     created_at: str | None = None
     updated_at: str | None = None
 
@@ -111,7 +112,7 @@ class Entry:
             if value is not None:
                 set_(self, attr, parse_timestamp(value, attr))
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {
             "name": self.name,
             "properties": sorted(p.value for p in self.properties),
@@ -138,7 +139,7 @@ class Entry:
             name=data["name"],
             properties=data["properties"],
             provenance=data.get("provenance") or default_provenance,
-            evidence=data.get("evidence"),
+            evidence=normalise_evidence(data.get("evidence")),
             created_at=data.get("created_at"),
             updated_at=data.get("updated_at"),
         )

@@ -17,7 +17,7 @@ def default_kb_path() -> Path:
     return platformdirs.user_data_path("probeplan") / FILE_NAME
 
 
-def resolve_kb_path(path: str | os.PathLike | None = None) -> Path:
+def resolve_kb_path(path: str | os.PathLike[str] | None = None) -> Path:
     """The file to use: ``path`` if given, else ``$PROBEPLAN_KB`` if set and non-empty, else the default."""
     if path is not None and str(path) != "":
         return Path(path).expanduser()

@@ -35,7 +35,7 @@ class KnowledgeBase:
     write waits for another process to finish its own.
     """
 
-    def __init__(self, path: str | os.PathLike | None = None, *, timeout: float = 30.0) -> None:
+    def __init__(self, path: str | os.PathLike[str] | None = None, *, timeout: float = 30.0) -> None:
         self.path: Path = resolve_kb_path(path)
         if self.path.is_dir():
             raise ProbeplanError(f"knowledge base path {self.path} is a directory, not a file")
@@ -125,7 +125,7 @@ class KnowledgeBase:
 
     # ---- export / import ---------------------------------------------------------
 
-    def export(self) -> dict:
+    def export(self) -> dict[str, Any]:
         """Every entry, as ``{"format": "probeplan-kb/1", "entries": [Entry.to_dict(), …]}``."""
         return {"format": EXPORT_FORMAT, "entries": [e.to_dict() for e in self.entries()]}
 
@@ -215,12 +215,12 @@ def parse_export(data: Any) -> list[Entry]:
     return entries
 
 
-def _row(entry: Entry, created_at: str, updated_at: str) -> tuple:
+def _row(entry: Entry, created_at: str, updated_at: str) -> tuple[str, str, str, str, str, str]:
     return (entry.name, json.dumps(sorted(p.value for p in entry.properties)), entry.provenance.value,
             json.dumps(entry.evidence, sort_keys=True), created_at, updated_at)
 
 
-def _entry(row: tuple) -> Entry:
+def _entry(row: tuple[Any, ...]) -> Entry:
     name, props, provenance, evidence, created_at, updated_at = row
     try:
         return Entry(name, frozenset(json.loads(props)), Provenance.parse(provenance), json.loads(evidence),

@@ -13,7 +13,6 @@ import os
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
 
-from .base import CameraModel, Lab, LabScene, ProbeFailed, ProbeRecord, ProbeTarget, SensingSeries, Views, labs
-from . import simulator as _simulator  # noqa: F401  (registers "mujoco")
+from .base import CameraModel, Lab, LabScene, ProbeFailed, ProbeRecord, ProbeTarget, SensingSeries, Views, labs  # noqa: E402
 
 __all__ = ["Lab", "LabScene", "ProbeFailed", "ProbeRecord", "ProbeTarget", "SensingSeries", "Views", "CameraModel", "labs"]

@@ -199,4 +199,4 @@ class Lab(abc.ABC):
 
 
 #: Labs by name: ``labs.create("mujoco", ...)``.
-labs: Registry[Lab] = Registry("lab")
+labs: Registry[Lab] = Registry("lab", {"mujoco": "probeplan.lab.simulator:MujocoLab"})

@@ -11,10 +11,22 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..model import ProbeplanError
 from .flex import FlexModel
 from .geometry import GeomPart, ObjectModel
 from .spec import ObjectSpec
 from .world import CameraPose, LightPose
+
+
+def compile_model(xml: str, what: str):
+    """MJCF text → a MuJoCo model; a model MuJoCo refuses is one clear error naming ``what``."""
+    import mujoco
+
+    try:
+        return mujoco.MjModel.from_xml_string(xml)
+    except ValueError as e:
+        raise ProbeplanError(f"cannot build the {what}: {str(e).splitlines()[0]}") from None
+
 
 #: Render groups: the background image is rendered with the object group switched off.
 GROUP_ENV, GROUP_ROBOT, GROUP_OBJECT, GROUP_HIDDEN = 0, 2, 3, 5

@@ -84,7 +84,7 @@ class Station:
         import mujoco
 
         from .render import ModelRenderer
-        from .simulator import compile_model
+        from .mjcf import compile_model
 
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
         self._stopped: Pose | None = None       # where a force-limited motion stopped, once it has

@@ -15,21 +15,12 @@ from pathlib import Path
 import numpy as np
 
 from ..model import ProbeAction, ProbeplanError
-from .base import Lab, LabScene, ProbeRecord, ProbeTarget, Views, labs
+from .base import Lab, LabScene, ProbeRecord, ProbeTarget, Views
 from .geometry import rigid_model
 from .layout import lay_out
-from .mjcf import GROUP_OBJECT, Placed, scene_xml
+from .mjcf import GROUP_OBJECT, Placed, compile_model, scene_xml
 from .spec import ObjectSpec, resolve_spec
 from .world import camera_poses, light_poses, rng_for, world_config
-
-
-def compile_model(xml: str, what: str):
-    import mujoco
-
-    try:
-        return mujoco.MjModel.from_xml_string(xml)
-    except ValueError as e:
-        raise ProbeplanError(f"cannot build the {what}: {str(e).splitlines()[0]}") from None
 
 
 @dataclass(frozen=True)
@@ -52,7 +43,6 @@ class LaidObject:
                 "extents": list(self.extents), "footprint": list(self.footprint())}
 
 
-@labs.register("mujoco")
 class MujocoLab(Lab):
     """Simulated table, cameras and a two-armed robot, built from ``world.yaml`` and object spec files."""
 

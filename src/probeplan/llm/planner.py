@@ -32,7 +32,7 @@ from .session import ScriptWriter
 from .spec import create_chat_model
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..planning.loop import Feedback
+    from ..planning.feedback import Feedback
 
 DOMAIN_SOURCES = ("llm", "offline")
 

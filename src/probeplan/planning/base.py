@@ -26,7 +26,7 @@ from ..model import Plan, Task
 from ..registry import Registry
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .loop import Feedback
+    from .feedback import Feedback
 
 
 @dataclass(frozen=True)

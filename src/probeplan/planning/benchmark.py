@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import statistics
 import time
+from pathlib import Path
+from typing import Any
 
 from .. import dataset
 from ..model import Task, optimal_plan_length
@@ -25,7 +27,7 @@ def synthetic_task(size: int) -> Task:
 
 
 def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLANNER,
-                  validate: bool = False, reduce_symmetry: bool = True) -> dict:
+                  validate: bool = False, reduce_symmetry: bool = True) -> dict[str, Any]:
     """Median, min and max plan time per size (unified-planning is loaded before timing starts).
 
     ``reduce_symmetry=False`` times Fast Downward on the whole problem instead, for comparison.
@@ -38,11 +40,10 @@ def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLAN
     rows = []
     for size in sizes:
         problem = PlanningProblem.from_task(synthetic_task(size))
-        times, result = [], None
-        for _ in range(repeat):
-            result = engine.plan(problem)
-            times.append(result.time_s)
-        row = {
+        results = [engine.plan(problem) for _ in range(max(repeat, 1))]
+        times = [r.time_s for r in results]
+        result = results[-1]
+        row: dict[str, Any] = {
             "size": size,
             "plan_length": len(result.plan),
             "optimal_length": optimal_plan_length(problem.task.objects),
@@ -68,3 +69,34 @@ def bench_planner(sizes: list[int], repeat: int = 3, planner: str = DEFAULT_PLAN
         "target": f"{TARGET_SIZE} objects in <= {TARGET_SECONDS:g} s",
         "target_met": None if target is None else target["median_s"] <= TARGET_SECONDS,
     }
+
+
+#: ``bench validate``: one script validated, sandbox included, in at most this long (median).
+VALIDATE_TARGET_S = 1.0
+
+
+def bench_validate(repeat: int = 10, script: Path | None = None, instance: int = 15) -> dict[str, Any]:
+    """``probeplan bench validate``: median, min and max wall-clock time of validating one script, ``repeat`` times.
+
+    The script is ``script`` (judged against the objects it declares) or, by default, the offline
+    pipeline's script for paper instance ``instance`` (judged against that instance). The first run
+    also finds out whether bubblewrap can run; it is timed like the others.
+    """
+    from ..validation import TrustedWorld, read_script, validate_script
+
+    if script is not None:
+        source, world, label = read_script(script), None, str(script)
+    else:
+        task = dataset.instance_task(instance)
+        source = create_planner().plan(PlanningProblem.from_task(task)).script
+        world, label = TrustedWorld.from_task(task), f"paper instance {instance} (offline plan)"
+    times, verdict = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        verdict = validate_script(source, None, 10.0, world)
+        times.append(time.perf_counter() - t0)
+    median = statistics.median(times)
+    assert verdict is not None
+    return {"script": label, "repeat": repeat, "median_s": round(median, 4), "min_s": round(min(times), 4),
+            "max_s": round(max(times), 4), "success": verdict.success, "plan_length": len(verdict.plan),
+            "isolation": verdict.isolation, "target": f"median <= {VALIDATE_TARGET_S:g} s", "target_met": median <= VALIDATE_TARGET_S}

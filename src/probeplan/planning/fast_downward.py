@@ -1,9 +1,12 @@
-"""Fast Downward through unified-planning (up-fast-downward), the offline task planner.
+"""Fast Downward (the planner up-fast-downward ships), the offline task planner.
 
 Registered as ``fast-downward-opt`` (A* with LM-cut: optimal; the default) and
 ``fast-downward`` (LAMA-first: fast, not guaranteed optimal). Both plan for one
 representative per property class and expand (:mod:`.symmetry`) unless created
 with ``reduce_symmetry=False``, which hands the whole problem to Fast Downward.
+The PDDL is rendered here and Fast Downward is run directly (:mod:`.downward`);
+only a task whose object names PDDL must rename goes through unified-planning's
+engine, which renames them and maps them back.
 """
 
 from __future__ import annotations
@@ -12,12 +15,18 @@ import os
 import time
 from typing import Any
 
-from ..domain import build_problem, compile_domain, up_environment
-from ..instance import describe_instance
+from ..domain import Domain, build_problem, compile_domain, render_pddl, up_environment
+from ..domain.pddl import pddl_object_names
+from ..instance import Instance, describe_instance
 from ..model import Plan, Primitive, ProbeplanError, Step
 from .base import Planner, PlanningProblem, PlanResult
+from .downward import run_downward
+from .feedback import Feedback
 from .script import assemble_script
 from .symmetry import expand_plan, representative_task
+
+#: The action the optimal engine's problem reaches its goal with (not a step of the plan).
+GOAL_ACTION = "reach_goal0"
 
 #: unified-planning engine name → what it guarantees.
 ENGINES = {"fast-downward-opt": "optimal", "fast-downward": "satisficing"}
@@ -31,7 +40,21 @@ class FastDownwardPlanner(Planner):
         self.name = engine
         self.reduce_symmetry = reduce_symmetry
 
-    def _solve(self, problem) -> tuple[list[Step] | None, str]:
+    def _solve(self, domain: Domain, instance: Instance) -> tuple[list[Step] | None, str]:
+        """Fast Downward on the PDDL of ``domain`` and ``instance``: the steps (None: no plan) and the status."""
+        names = pddl_object_names(domain, instance)
+        texts = render_pddl(domain, instance, goal_action=self.engine == "fast-downward-opt")
+        if names is None or texts is None:     # names the PDDL must rename: unified-planning's engine maps them back
+            return self._solve_through_unified_planning(build_problem(domain, instance))
+        run = run_downward(self.engine, *texts)
+        if run.steps is None:
+            return None, run.status
+        back = {pddl: name for name, pddl in names.items()}
+        steps = [Step(Primitive(action), back[obj]) for action, obj in run.steps if action != GOAL_ACTION]
+        return steps, run.status
+
+    def _solve_through_unified_planning(self, problem: Any) -> tuple[list[Step] | None, str]:
+        up_environment()
         from unified_planning.engines import PlanGenerationResultStatus as S
         from unified_planning.shortcuts import OneshotPlanner
 
@@ -44,22 +67,21 @@ class FastDownwardPlanner(Planner):
             return steps, result.status.name
         return None, result.status.name
 
-    def plan(self, problem: PlanningProblem, feedback=None) -> PlanResult:
+    def plan(self, problem: PlanningProblem, feedback: Feedback | None = None) -> PlanResult:
         """Plan with Fast Downward; ``feedback`` is ignored, as the compiled actions need no correction."""
-        up_environment()   # imports unified-planning before the clock starts; turns its banner off
         start = time.perf_counter()
+        members: dict[str, list[str]] = {}
         if self.reduce_symmetry:
             rep_task, members = representative_task(problem.task)
-            rep_domain = compile_domain(rep_task)
-            up_problem = build_problem(rep_domain, describe_instance(rep_task, rep_domain))
+            domain = compile_domain(rep_task)
+            instance = describe_instance(rep_task, domain)
         else:
-            members = {}
-            up_problem = build_problem(problem.domain, problem.instance)
-        steps, status = self._solve(up_problem)
+            domain, instance = problem.domain, problem.instance
+        steps, status = self._solve(domain, instance)
         details = {"engine": self.engine, "status": status, "symmetry_reduction": self.reduce_symmetry,
-                   "problem_objects": len(up_problem.all_objects)}
+                   "problem_objects": len(instance.objects)}
         solved = steps is not None
-        if not solved:
+        if steps is None:
             plan = Plan([])
         elif self.reduce_symmetry:
             plan = expand_plan(Plan(steps), members)
@@ -81,7 +103,7 @@ def satisficing(**options: Any) -> FastDownwardPlanner:
     return FastDownwardPlanner("fast-downward", **options)
 
 
-def _translate_beside_the_plan(engine) -> None:
+def _translate_beside_the_plan(engine: Any) -> None:
     """Make Fast Downward write its translated task next to the plan file, in the engine's own temporary directory.
 
     Its driver writes ``output.sas`` into the working directory by default, so two

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..domain import build_problem, compile_domain, render_domain
+from ..domain import build_problem, compile_domain, pddl_for, render_domain
 from ..fileio import write_atomically
 from ..instance import describe_instance
 from ..model import ProbeplanError, Task, optimal_plan_length
@@ -51,7 +51,7 @@ class PlanningConfig:
             raise ProbeplanError(f"max_replans {self.max_replans}: must be 0 or more")
         if self.timeout <= 0:
             raise ProbeplanError(f"timeout {self.timeout:g}: must be more than 0 seconds")
-        if self.domain != OFFLINE and self.domain not in domain_writers.names():
+        if self.domain != OFFLINE and self.domain not in domain_writers:
             raise ProbeplanError(f"unknown domain source {self.domain!r} "
                                  f"(known: {', '.join([OFFLINE, *domain_writers.names()])})")
 
@@ -210,20 +210,17 @@ def solve(task: Task, config: PlanningConfig | None = None) -> PlanningOutcome:
 
     outcome = PlanningOutcome(problem, compiled, loop, planner.name, config.domain, timings)
     offline = config.domain == OFFLINE
-    if (offline and config.pddl_text) or config.check_pddl:
-        from ..domain import pddl_texts
-
-        # The compiled problem is the task's own, whoever wrote the script's domain.
-        up_problem = build_problem(compiled.domain, compiled.instance)
-        if offline and config.pddl_text:
-            domain_text, problem_text = pddl_texts(up_problem)
-            outcome.pddl = {"domain": domain_text, "problem": problem_text}
-        if config.check_pddl:
-            t = time.perf_counter()
-            outcome.pddl_checked = True
-            if outcome.result.solved:
-                outcome.pddl_verdict = _check_pddl(up_problem, outcome.verdict.plan or outcome.result.steps)
-            timings["validate"] += time.perf_counter() - t
+    if offline and config.pddl_text:
+        domain_text, problem_text = pddl_for(compiled.domain, compiled.instance)
+        outcome.pddl = {"domain": domain_text, "problem": problem_text}
+    if config.check_pddl:
+        t = time.perf_counter()
+        outcome.pddl_checked = True
+        if outcome.result.solved:
+            # The compiled problem is the task's own, whoever wrote the script's domain.
+            up_problem = build_problem(compiled.domain, compiled.instance)
+            outcome.pddl_verdict = _check_pddl(up_problem, outcome.verdict.plan or outcome.result.steps)
+        timings["validate"] += time.perf_counter() - t
     timings["total"] = time.perf_counter() - started
     return outcome
 

@@ -30,12 +30,12 @@ optimal.
 
 from __future__ import annotations
 
-from ..model import Plan, Primitive, ProbeplanError, SceneObject, Step, Task
+from ..model import Plan, Primitive, ProbeplanError, Property, SceneObject, Step, Task
 
 
 def property_classes(task: Task) -> list[list[SceneObject]]:
     """Objects grouped by their property set, classes and members in task order."""
-    groups: dict[frozenset, list[SceneObject]] = {}
+    groups: dict[frozenset[Property], list[SceneObject]] = {}
     for o in task.objects:
         groups.setdefault(o.properties, []).append(o)
     return list(groups.values())

@@ -67,7 +67,7 @@ class RunOptions:
                                    ("--domain", self.domain, DOMAIN)):
             if value not in known:
                 raise ProbeplanError(f"{flag} {value!r}: expected one of {', '.join(known)}")
-        if self.planner not in planners.names():
+        if self.planner not in planners:
             raise ProbeplanError(f"--planner {self.planner!r}: expected one of {', '.join(PLANNERS)} "
                                  f"(registered planners: {', '.join(p for p in planners.names())})")
         if self.max_replans < 0:

@@ -28,11 +28,11 @@ from ..result import RUN_FORMAT, RunResult, SceneInfo, StageChoices, ValidationS
 from .options import RunOptions
 from .progress import Progress
 
-__all__ = ["RUN_FORMAT", "load_scene", "run"]
+__all__ = ["RUN_FORMAT", "run"]
 
 
-def load_scene(options: RunOptions) -> tuple[LabScene, str]:
-    """The scene to lay out, and where it came from (for the report)."""
+def _lab_scene(options: RunOptions) -> tuple[LabScene, str]:
+    """The scene to lay out (a paper instance, or a lab scene file), and where it came from (for the report)."""
     from ..lab.simulator import instance_scene, scene_from_file
 
     if options.instance is not None:
@@ -62,7 +62,7 @@ def run(options: RunOptions, progress: Progress | None = None,
     progress = progress or Progress()
     options.check()
     out = Path(options.out).resolve()
-    scene, scene_source = load_scene(options)
+    scene, scene_source = _lab_scene(options)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:

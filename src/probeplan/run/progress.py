@@ -1,13 +1,17 @@
 """Progress of a run on stderr: a ticked line per finished stage, a spinner or bar while one runs.
 
-stdout is left alone, so ``--json`` output stays clean however the progress is shown.
+stdout is left alone, so ``--json`` output stays clean however the progress is shown. The caller
+(the CLI) hands in the console to draw on, so nothing here reaches up into the CLI.
 """
 
 from __future__ import annotations
 
 import time
 from contextlib import contextmanager
-from typing import Iterator
+from typing import TYPE_CHECKING, Iterator
+
+if TYPE_CHECKING:  # pragma: no cover
+    from rich.console import Console
 
 
 class Progress:
@@ -28,9 +32,7 @@ class Progress:
 class RichProgress(Progress):
     """Drawn with rich on stderr (only one live display at a time: a spinner, or the bar)."""
 
-    def __init__(self) -> None:
-        from ..cli.common import console
-
+    def __init__(self, console: "Console") -> None:
         self.console = console
         self._bar = None
         self._task = None

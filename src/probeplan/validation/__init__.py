@@ -7,7 +7,7 @@
 """
 
 from .pddl import PddlVerdict, to_up_plan, validate_pddl_plan
-from .sandbox import Limits, SandboxRun, run_in_sandbox
+from .sandbox import Limits, SandboxRun, SandboxStatus, run_in_sandbox
 from .script import (
     DEFAULT_TIMEOUT_S, ScriptVerdict, check_timeout, read_goal_table, read_script, validate_script,
     validate_script_file, verdict_from_run,
@@ -15,7 +15,7 @@ from .script import (
 from .trace import ERROR_TAG, TraceJudgement, TrustedWorld, judge_trace, world_from_script
 
 __all__ = [
-    "DEFAULT_TIMEOUT_S", "ERROR_TAG", "Limits", "PddlVerdict", "SandboxRun", "ScriptVerdict", "TraceJudgement",
+    "DEFAULT_TIMEOUT_S", "ERROR_TAG", "Limits", "PddlVerdict", "SandboxRun", "SandboxStatus", "ScriptVerdict", "TraceJudgement",
     "TrustedWorld", "check_timeout", "judge_trace", "read_goal_table", "read_script", "run_in_sandbox",
     "to_up_plan", "validate_pddl_plan", "validate_script", "validate_script_file", "verdict_from_run",
     "world_from_script",

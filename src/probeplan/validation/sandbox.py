@@ -37,6 +37,7 @@ import sysconfig
 import tempfile
 import time
 from dataclasses import dataclass, field
+from enum import StrEnum
 from pathlib import Path
 
 from ..model import ProbeplanError
@@ -66,11 +67,21 @@ class Limits:
                 "file_size_mb": self.file_size_mb}
 
 
+class SandboxStatus(StrEnum):
+    """How a script's run in the sandbox ended."""
+
+    OK = "ok"                          # it ran to its end
+    SYNTAX_ERROR = "syntax_error"      # it does not parse
+    BLOCKED = "blocked"                # the static check refused it, or a limit inside the sandbox stopped it
+    RUNTIME_ERROR = "runtime_error"    # it raised
+    STOPPED = "stopped"                # the sandbox process was killed (time, memory) before it could report
+
+
 @dataclass
 class SandboxRun:
     """What happened to one script in the sandbox (its output is judged elsewhere)."""
 
-    status: str                    # ok | syntax_error | blocked | runtime_error | stopped
+    status: SandboxStatus
     message: str | None            # the syntax error, the refusal, the exception or why it was stopped
     output: str                    # everything the script printed
     timed_out: bool = False
@@ -233,7 +244,7 @@ def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limit
     if not isinstance(source, str):
         raise ProbeplanError("a plan script must be text")
     if len(source.encode("utf-8", "replace")) > MAX_SOURCE_BYTES:
-        return SandboxRun("blocked", f"refused: the script is larger than {MAX_SOURCE_BYTES} bytes", "")
+        return SandboxRun(SandboxStatus.BLOCKED, f"refused: the script is larger than {MAX_SOURCE_BYTES} bytes", "")
     bwrap, why = os_sandbox() if os_layer else (None, "switched off")
     root = Path(tempfile.mkdtemp(prefix="probeplan-sandbox-"))
     try:
@@ -279,7 +290,7 @@ def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limit
             raw = verdict.read(1_000_000)
         output = out_path.read_bytes().decode("utf-8", "replace")
         if timed_out:
-            return SandboxRun("stopped", f"stopped: wall-clock time limit of {limits.timeout_s:g} s exceeded",
+            return SandboxRun(SandboxStatus.STOPPED, f"stopped: wall-clock time limit of {limits.timeout_s:g} s exceeded",
                               output, timed_out=True, isolation=layers, returncode=proc.returncode)
         try:
             data = json.loads(raw) if raw else None
@@ -290,9 +301,10 @@ def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limit
             last = err_path.read_bytes()[-4000:].decode("utf-8", "replace").strip().splitlines()[-1:]
             if last and proc.returncode > 0:
                 message += f" ({last[0][:300]})"
-            return SandboxRun("stopped", message, output, timed_out=cpu_timeout, isolation=layers,
+            return SandboxRun(SandboxStatus.STOPPED, message, output, timed_out=cpu_timeout, isolation=layers,
                               returncode=proc.returncode)
-        status = data["status"] if data["status"] in ("ok", "syntax_error", "blocked", "runtime_error") else "stopped"
+        known = (SandboxStatus.OK, SandboxStatus.SYNTAX_ERROR, SandboxStatus.BLOCKED, SandboxStatus.RUNTIME_ERROR)
+        status = SandboxStatus(data["status"]) if data["status"] in known else SandboxStatus.STOPPED
         message = data.get("message")
         inner = data.get("isolation")
         if isinstance(inner, dict):

@@ -15,6 +15,7 @@ import ast
 import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 from ..instance.goal_table import GoalTable, parse_goal_table
 from ..model import ProbeplanError
@@ -41,13 +42,13 @@ class ScriptVerdict:
     blocked: str | None
     runtime_error: str | None = None
     goal_details: list[str] = field(default_factory=list)
-    isolation: dict = field(default_factory=dict)
+    isolation: dict[str, Any] = field(default_factory=dict)
     plan: list[str] = field(default_factory=list)          # the steps rebuilt from the printed trace
     violations: list[str] = field(default_factory=list)    # steps the trusted domain does not allow
     lower_bound: int | None = None                         # no valid plan is shorter
     judged_against: str | None = None                      # "task" or "script's initial state"
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return asdict(self)
 
     @property
@@ -76,7 +77,7 @@ def check_timeout(timeout: float) -> float:
     return value
 
 
-def _not_run(output: list[str] | None = None, **kw) -> ScriptVerdict:
+def _not_run(output: list[str] | None = None, **kw: Any) -> ScriptVerdict:
     return ScriptVerdict(False, kw.pop("syntax_error", None), [], False, [], output or [], False,
                          kw.pop("blocked", None), **kw)
 

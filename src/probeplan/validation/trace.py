@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import ast
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..domain import compile_domain
 from ..domain.schema import Condition, Domain, Fact, Requires, SomeInBin
@@ -69,8 +70,8 @@ class TrustedWorld:
         domain = compile_domain(Task(stand_ins))
         if goal is None:
             push = 2 in domain.constraints
-            rows = [GoalRow(i, name, {"in_bin": True} | ({"is_pushed": True if Property.COMPRESSIBLE in props else None}
-                                                          if push else {}))
+            rows = [GoalRow(i, name, dict[str, "bool | None"]({"in_bin": True})
+                            | ({"is_pushed": True if Property.COMPRESSIBLE in props else None} if push else {}))
                     for i, (name, props) in enumerate(objects.items())]
             goal = GoalTable(["in_bin"] + (["is_pushed"] if push else []), rows)
         return cls(domain, {n: frozenset(p.value for p in props) for n, props in objects.items()}, goal,
@@ -205,7 +206,7 @@ def judge_trace(lines: list[str], world: TrustedWorld, goal: GoalTable | None = 
 # The world of a script validated on its own
 # --------------------------------------------------------------------------------------------
 
-def _constant(node: ast.AST):
+def _constant(node: ast.AST) -> Any:
     if isinstance(node, ast.Constant):
         return node.value
     raise ValueError
@@ -233,19 +234,19 @@ def world_from_script(tree: ast.Module, goal: GoalTable | None = None) -> Truste
                             pass
     objects: dict[str, frozenset[Property]] = {}
     props = {p.value: p for p in Property}
-    calls = []
+    calls: list[ast.expr] = []
     for statement in tree.body:
         value = statement.value if isinstance(statement, (ast.Assign, ast.AnnAssign, ast.Expr)) else None
         # objectN = Object(...), or a list / tuple of such calls (objects = [Object(...), ...])
         calls += [value] if isinstance(value, ast.Call) else list(value.elts) if isinstance(value, (ast.List, ast.Tuple)) else []
-    for node in calls:
-        if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "Object"):
+    for call in calls:
+        if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id == "Object"):
             continue
         values = dict(defaults)
         try:
-            for name, arg in zip(fields, node.args):
-                values[name] = _constant(arg)
-            for kw in node.keywords:
+            for field_name, arg in zip(fields, call.args):
+                values[field_name] = _constant(arg)
+            for kw in call.keywords:
                 if kw.arg is not None:
                     values[kw.arg] = _constant(kw.value)
         except ValueError:

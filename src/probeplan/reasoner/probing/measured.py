@@ -10,8 +10,9 @@ stayed after the robot let go (``residual``). The tree then reads::
     residual      > τ_residual      → plastic      (the change remained)
     otherwise                       → bendable / foldable / compressible, by dimension
 
-The two thresholds come from ``thresholds.yaml`` next to this module, written
-by ``probeplan calibrate probing`` (see :mod:`.calibration`). The dimension
+The two thresholds come from the user's calibration (:func:`user_thresholds_path`,
+written by ``probeplan calibrate probing --install``) when there is one, else from
+``thresholds.yaml`` next to this module (see :mod:`.calibration`). The dimension
 comes from the object's name (perception decided it) and must agree with the
 action in the record; nothing else about the object is known here.
 """
@@ -19,6 +20,7 @@ action in the record; nothing else about the object is known here.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -31,6 +33,19 @@ from .base import ProbeDecision, Prober, probers
 from .features import measure
 
 THRESHOLDS_FILE = "thresholds.yaml"
+BUNDLED = f"probeplan/reasoner/probing/{THRESHOLDS_FILE}"
+
+
+def user_thresholds_path() -> Path:
+    """The user's calibrated thresholds: ``$PROBEPLAN_THRESHOLDS``, else ``thresholds.yaml`` in the user's
+    configuration directory (``~/.config/probeplan`` on Linux). ``calibrate probing --install`` writes it; the
+    prober reads it when it exists, so nothing is ever written into the installed package."""
+    env = os.environ.get("PROBEPLAN_THRESHOLDS", "").strip()
+    if env:
+        return Path(env).expanduser()
+    import platformdirs
+
+    return platformdirs.user_config_path("probeplan") / THRESHOLDS_FILE
 
 
 @dataclass(frozen=True)
@@ -43,10 +58,12 @@ class Thresholds:
 
     @classmethod
     def load(cls, path: Path | str | None = None) -> "Thresholds":
-        """The calibrated thresholds: ``path``, or the file bundled with the package."""
+        """The calibrated thresholds: ``path``, else the user's calibration if there is one, else the bundled file."""
+        if path is None and user_thresholds_path().is_file():
+            path = user_thresholds_path()
         if path is None:
             text = resources.files("probeplan.reasoner.probing").joinpath(THRESHOLDS_FILE).read_text()
-            where = f"probeplan/reasoner/probing/{THRESHOLDS_FILE}"
+            where = BUNDLED
         else:
             p = Path(path)
             if not p.is_file():

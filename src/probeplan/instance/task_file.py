@@ -1,4 +1,9 @@
-"""Scene files: a task written by hand, as YAML or JSON.
+"""Task files: objects whose properties are known, and the instruction, written by hand as YAML or JSON.
+
+This is the input of ``probeplan plan --task FILE`` (and ``export-pddl``). It is a
+different format from the lab's scene files (``probeplan run --scene FILE``, read by
+``probeplan.lab.simulator.scene_from_file``), which name object specs for the robot to
+find and probe.
 
 ::
 
@@ -24,8 +29,8 @@ from ..model import DEFAULT_INSTRUCTION, ObjectName, ProbeplanError, Property, S
 _OBJECT_KEYS = {"name", "properties"}
 
 
-def parse_scene(data: Any, source: str = "scene") -> Task:
-    """A :class:`Task` from the already-decoded contents of a scene file."""
+def parse_task(data: Any, source: str = "task") -> Task:
+    """A :class:`Task` from the already-decoded contents of a task file."""
     if not isinstance(data, dict):
         raise ProbeplanError(f"{source}: expected a mapping with 'objects' (and optionally 'instruction')")
     unknown = set(data) - {"instruction", "objects"}
@@ -66,22 +71,22 @@ def parse_scene(data: Any, source: str = "scene") -> Task:
         raise ProbeplanError(f"{source}: {e}") from None
 
 
-def load_scene(path: Path) -> Task:
-    """Read a scene file (``.json`` as JSON, anything else as YAML, which also reads JSON)."""
+def load_task(path: Path) -> Task:
+    """Read a task file (``.json`` as JSON, anything else as YAML, which also reads JSON)."""
     try:
         text = Path(path).read_text()
     except UnicodeDecodeError:
-        raise ProbeplanError(f"cannot read scene file {path}: not UTF-8 text") from None
+        raise ProbeplanError(f"cannot read task file {path}: not UTF-8 text") from None
     except OSError as e:
-        raise ProbeplanError(f"cannot read scene file {path}: {e.strerror or e}") from None
+        raise ProbeplanError(f"cannot read task file {path}: {e.strerror or e}") from None
     if "\x00" in text:
-        raise ProbeplanError(f"cannot read scene file {path}: it is a binary file, not YAML or JSON text")
+        raise ProbeplanError(f"cannot read task file {path}: it is a binary file, not YAML or JSON text")
     try:
         data = json.loads(text) if str(path).endswith(".json") else yaml.safe_load(text)
     except RecursionError:
-        raise ProbeplanError(f"scene file {path} is nested too deeply") from None
+        raise ProbeplanError(f"task file {path} is nested too deeply") from None
     except (json.JSONDecodeError, yaml.YAMLError) as e:
         first = " ".join(str(e).split()) or type(e).__name__
-        raise ProbeplanError(f"scene file {path} is not valid {'JSON' if str(path).endswith('.json') else 'YAML'}: "
+        raise ProbeplanError(f"task file {path} is not valid {'JSON' if str(path).endswith('.json') else 'YAML'}: "
                              f"{first}") from None
-    return parse_scene(data, str(path))
+    return parse_task(data, str(path))
