@@ -7,9 +7,9 @@ PYTHON  ?= python3
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.probeplan-installed
 TSTAMP  := $(VENV)/.probeplan-test-installed
-# Debian packages the headless renderer needs (EGL through Mesa, on the CPU), and bubblewrap for the
-# plan-script sandbox's private root.
-DEBS    := libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libglvnd0 util-linux bubblewrap
+# Debian packages the headless renderer needs (EGL through Mesa, on the CPU), bubblewrap for the
+# plan-script sandbox's private root, and binutils for strip.
+DEBS    := libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libglvnd0 util-linux bubblewrap binutils
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
@@ -27,10 +27,14 @@ debs:
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
 	fi
 
+# up-fast-downward ships its planner binary with debug symbols (about 215 MB of the 220); stripping them
+# leaves the same program (the same plans) in 6 MB. Only a binary inside this .venv is touched.
 $(STAMP): pyproject.toml
 	@[ -x $(PY) ] || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e .
+	@for b in $(VENV)/lib/python*/site-packages/up_fast_downward/downward/builds/*/bin/downward; do \
+	  [ -f "$$b" ] && command -v strip >/dev/null && strip --strip-debug "$$b" || true; done
 	@touch $(STAMP)
 
 $(TSTAMP): $(STAMP) pyproject.toml

@@ -11,8 +11,13 @@ PAPER_STYLE = {"color": "#bbbbbb", "edgecolor": "#555555", "hatch": "//"}
 
 
 def use_agg() -> None:
-    import matplotlib
+    try:
+        import matplotlib
+    except ImportError:
+        from ..model import ProbeplanError
 
+        raise ProbeplanError("the benchmarks' figures need matplotlib: pip install 'probeplan[bench]' "
+                             "(make test and make bench install it)") from None
     matplotlib.use("Agg", force=True)
 
 

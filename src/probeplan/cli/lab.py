@@ -9,6 +9,7 @@ from typing import Optional
 import typer
 
 from ..images import save_png
+from ..fileio import write_atomically
 from ..model import ProbeplanError
 from .app import app
 from .bench import bench_app
@@ -63,7 +64,7 @@ def scene_cmd(
             "layout": [o.to_dict() for o in lab.layout()],
             "wall_time_s": round(wall, 3),
         }
-    (out / "scene.json").write_text(dumps(result) + "\n")
+    write_atomically(out / "scene.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
         console.print(f"scene {r['scene']} (seed {r['seed']}): {len(r['objects'])} objects -> {out}/top.png, "
@@ -127,7 +128,7 @@ def probe_cmd(
     act = _probe_action(action, spec)
     record = probe_spec(spec, act, seed=seed, label=obj or spec.name)
     result = save_probe(record, out, obj or spec.name, spec.name)
-    (out / "probe.json").write_text(dumps(result) + "\n")
+    write_atomically(out / "probe.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
         s = r["sensing"]
@@ -203,7 +204,7 @@ def bench_lab(
     }
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
-        (out / "bench_lab.json").write_text(dumps(result) + "\n")
+        write_atomically(out / "bench_lab.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
         p, s, m = r["probe"], r["scene"], r["memory"]

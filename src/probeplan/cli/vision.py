@@ -14,6 +14,7 @@ from typing import Annotated, Optional
 
 import typer
 
+from ..fileio import write_atomically
 from ..model import ProbeplanError
 from .app import app
 from .common import console, emit
@@ -129,7 +130,7 @@ def detect_cmd(
         out.mkdir(parents=True, exist_ok=True)
         for view, img in found.annotated("bb+graph", labels="name").items():
             result["images"][view] = str(save_png(out / f"annotated_{view}.png", img))
-        (out / "detection.json").write_text(dumps(result) + "\n")
+        write_atomically(out / "detection.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
         console.print(f"{r['detector']}: {len(r['objects'])} objects in {r['wall_time_s']:.2f} s", soft_wrap=True)

@@ -17,7 +17,9 @@ import sys
 import time
 from pathlib import Path
 
+from ..fileio import write_atomically
 from ..model import ProbeplanError
+from ..result import RunResult
 
 #: Wall-time targets, seconds (issue 4).
 TARGETS = {"empty": 30.0, "known": 5.0}
@@ -28,7 +30,7 @@ def _probeplan() -> list[str]:
     return [str(exe)] if exe.is_file() else [sys.executable, "-c", "from probeplan.cli import main; main()"]
 
 
-def _one(args: list[str], out: Path) -> tuple[float, dict]:
+def _one(args: list[str], out: Path) -> tuple[float, RunResult]:
     start = time.perf_counter()
     proc = subprocess.run(_probeplan() + args + ["--out", str(out), "--json", "--quiet"],
                           capture_output=True, text=True, env=dict(os.environ))
@@ -36,7 +38,7 @@ def _one(args: list[str], out: Path) -> tuple[float, dict]:
     if proc.returncode != 0:
         last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
         raise ProbeplanError(f"probeplan run failed (exit {proc.returncode}): {last}")
-    return wall, json.loads(proc.stdout)
+    return wall, RunResult.from_dict(json.loads(proc.stdout))
 
 
 def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0) -> dict:
@@ -53,8 +55,8 @@ def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0)
         for kind in ("empty", "known"):
             wall, data = _one(base, out / f"{kind}_{i}")
             walls[kind].append(wall)
-            stages[kind].append(data["timings"])
-            sources[kind].append(",".join(sorted({o["source"] for o in data["objects"]})))
+            stages[kind].append(data.timings)
+            sources[kind].append(",".join(sorted({o["source"] for o in data.objects})))
     result = {"instance": instance, "seed": seed, "repeats": repeats,
               "command": f"probeplan bench run --instance {instance} --repeats {repeats}"
                          + (f" --seed {seed}" if seed else "") + f" --out {out}",
@@ -72,7 +74,7 @@ def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0)
         }
         met = met and median <= TARGETS[kind]
     result["targets_met"] = met
-    (out / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    write_atomically(out / "bench.json", json.dumps(result, indent=2) + "\n")
     return result
 
 
