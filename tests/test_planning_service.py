@@ -92,9 +92,13 @@ def test_no_replans_leaves_the_first_verdict(recording):
 
 
 def test_plan_run_and_bench_share_one_default_planner():
+    import inspect
+
+    from probeplan.cli.run import run_cmd
     from probeplan.run.options import RunOptions
 
     assert RunOptions(out=".").planner == DEFAULT_PLANNER == PlanningConfig().planner == "fast-downward-opt"
+    assert inspect.signature(run_cmd).parameters["planner"].default == DEFAULT_PLANNER
 
 
 def test_pddl_is_checked_only_when_asked():

@@ -120,8 +120,8 @@ def test_a_cassette_whose_first_plan_breaks_a_rule_is_repaired_with_one_replan(r
 
 
 @pytest.mark.parametrize("stages, planner, calls", [
-    (["--naming", "llm", "--probing", "robot"], "fast-downward", 2),      # the model names, Fast Downward plans
-    (["--naming", "llm", "--domain", "llm"], "fast-downward on the model's domain", 7),
+    (["--naming", "llm", "--probing", "robot"], "fast-downward-opt", 2),  # the model names, Fast Downward plans
+    (["--naming", "llm", "--domain", "llm"], "fast-downward-opt on the model's domain", 7),
     (["--naming", "llm", "--planner", "llm"], "llm", 4),                  # offline domain, the model's plan
 ])
 def test_hybrids(replayed, work, cli, stages, planner, calls):

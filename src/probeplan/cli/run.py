@@ -66,8 +66,9 @@ def run_cmd(
     domain: Annotated[str, typer.Option(
         "--domain", metavar="offline|llm", help="Who writes the domain, initial state and goal.")] = "offline",
     planner: Annotated[str, typer.Option(
-        "--planner", metavar="fast-downward|llm", help="Who writes the plan (any registered planner name).")]
-        = "fast-downward",
+        "--planner", metavar="fast-downward-opt|fast-downward|llm",
+        help="Who writes the plan (any registered planner name).")]
+        = "fast-downward-opt",
     llm: LlmOption = "offline",
     detector: DetectorOpt = "classical",
     detector_weights: DetectorWeightsOpt = None,
