@@ -7,7 +7,6 @@ from pathlib import Path
 
 from probeplan import dataset
 from probeplan.llm import LLMPlanner, ReplayChat
-from probeplan.llm.cassette import FORMAT
 from probeplan.llm.transcript import read_transcript
 from probeplan.planning import PlanningProblem, replan_loop
 

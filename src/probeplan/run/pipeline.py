@@ -71,7 +71,7 @@ def run(options: RunOptions, progress: Progress | None = None,
     timings: dict[str, float] = {}
     chat = chat_model_or_none(options.llm) if options.model_stages() else None
     if chat is not None:
-        chat.prices                      # a bad $PROBEPLAN_PRICES file is bad input: refused before any stage
+        chat.prices  # noqa: B018  (a bad $PROBEPLAN_PRICES file is bad input: refused before any stage)
         chat.transcript = Transcript(out)
     step = STEP_SETUP
     reasoning: Reasoning | None = None
