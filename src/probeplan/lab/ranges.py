@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 
-from ..model import ProbeplanError
+from .base import ProbeRefused
 from .spec import ObjectSpec
 
 #: (field, low, high, unit) per shape; a geometry field outside [low, high] is refused.
@@ -48,7 +48,7 @@ DENSITY_RANGE = (5.0, 20000.0)
 MAX_SNAP_RADII = 1.0
 
 
-class UnsupportedSpec(ProbeplanError):
+class UnsupportedSpec(ProbeRefused):
     """A spec outside the lab's supported range, or one whose model cannot be built: refused before simulating."""
 
 
