@@ -217,3 +217,30 @@ def bench_lab(
                       f"{m['peak_rss_mb']:.0f} MB overall (target < 2048 MB)", soft_wrap=True)
 
     emit(result, as_json, human)
+
+
+lab_app = typer.Typer(help="The lab's objects: generate sets of unseen objects.", no_args_is_help=True)
+app.add_typer(lab_app, name="lab")
+
+
+@lab_app.command("sample")
+def lab_sample(
+    n: int = typer.Option(..., "--n", metavar="N", help="How many objects (split evenly over the five property classes)."),
+    seed: int = typer.Option(0, "--seed", metavar="S", help="Seed of the draw; the same seed writes the same files."),
+    out: Path = typer.Option(..., "--out", metavar="DIR", help="Directory for the spec files and truth.yaml."),
+    force: bool = typer.Option(False, "--force", help="Replace the spec files a previous set left in DIR."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+) -> None:
+    """Draw N objects from the table of everyday materials and write their spec files and truth.yaml."""
+    from ..lab.sample import sample_objects, write_set
+    from .common import dumps
+
+    summary = write_set(sample_objects(n, seed), out, seed, force=force)
+    result = {**summary, "out": str(out), "truth": str(out / "truth.yaml")}
+
+    def human(r: dict) -> None:
+        classes = ", ".join(f"{c} {k}" for c, k in r["per_class"].items())
+        console.print(f"{r['count']} objects ({classes}) from {len(r['per_material'])} materials -> {out}/",
+                      soft_wrap=True)
+
+    emit(result, as_json, human)

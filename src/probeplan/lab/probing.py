@@ -83,9 +83,11 @@ class Station:
     def __init__(self, spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str):
         import mujoco
 
+        from .ranges import check_supported
         from .render import ModelRenderer
         from .mjcf import compile_model
 
+        check_supported(spec)        # a spec outside the supported range is refused before anything is built
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
         self._stopped: Pose | None = None       # where a force-limited motion stopped, once it has
         sim = cfg["simulation"]

@@ -1,0 +1,113 @@
+"""The range of objects the simulated lab supports, and the refusal of a spec outside it.
+
+Every spec inside these ranges probes without failure with the model that fits
+it (docs/lab.md, "Supported range"). A spec outside them is refused before
+anything is simulated, with one line naming the spec, the field and the range:
+the simulator would otherwise run a model it was never shown to be faithful for
+(a 1 m beam on a 70 cm station, a 10 Pa jelly, a 1 µm film).
+
+Sizes are per geometry kind (rods; sheets and discs; solids); material values
+are shared. Density is the spec's mass over the volume of its rest shape.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..model import ProbeplanError
+from .spec import ObjectSpec
+
+#: (field, low, high, unit) per shape; a geometry field outside [low, high] is refused.
+GEOMETRY_RANGE: dict[str, tuple[tuple[str, float, float, str], ...]] = {
+    "rod": (("length", 0.03, 0.40, "m"), ("diameter", 0.0005, 0.03, "m")),
+    "sheet": (("length", 0.03, 0.40, "m"), ("width", 0.02, 0.40, "m"), ("thickness", 1.0e-5, 0.02, "m")),
+    "disc": (("diameter", 0.03, 0.40, "m"), ("thickness", 1.0e-5, 0.02, "m")),
+    "box": (("size", 0.01, 0.20, "m"),),
+    "cylinder": (("radius", 0.005, 0.10, "m"), ("height", 0.01, 0.20, "m")),
+    "cone": (("radius", 0.005, 0.10, "m"), ("height", 0.01, 0.20, "m")),
+    "sphere": (("radius", 0.005, 0.10, "m"),),
+    "polyhedron": (("vertices", 0.01, 0.20, "m"),),
+}
+#: A rod is at least this many diameters long; a sheet or disc at most this fraction of its smaller side thick.
+MIN_ROD_ASPECT = 5.0
+MAX_SHEET_THICKNESS_RATIO = 0.2
+#: (field, low, high, unit) of the material; young_modulus, yield_strain, damping and poisson only for deformables.
+MATERIAL_RANGE = (
+    ("young_modulus", 1.0e3, 2.5e11, "Pa"),
+    ("yield_strain", 0.0, 0.05, ""),
+    ("damping", 0.0, 0.2, "s"),
+    ("poisson", 0.0, 0.49, ""),
+    ("friction", 0.1, 2.0, ""),
+)
+DENSITY_RANGE = (5.0, 20000.0)
+
+
+class UnsupportedSpec(ProbeplanError):
+    """A spec outside the lab's supported range, or one whose model cannot be built: refused before simulating."""
+
+
+def _fmt(v: float, unit: str) -> str:
+    return f"{v:g} {unit}".strip()
+
+
+def _refuse(spec: ObjectSpec, fld: str, value: float, lo: float, hi: float, unit: str) -> UnsupportedSpec:
+    return UnsupportedSpec(f"{spec.source or spec.name}: field {fld!r} = {_fmt(value, unit)} is outside the lab's supported "
+                           f"range {_fmt(lo, unit)} to {_fmt(hi, unit)} (docs/lab.md)")
+
+
+def volume(spec: ObjectSpec) -> float:
+    """Volume of the rest shape, m³."""
+    g = spec.geometry
+    if g.shape == "rod":
+        return math.pi * g.diameter ** 2 / 4 * g.length
+    if g.shape == "sheet":
+        return g.length * g.width * g.thickness
+    if g.shape == "disc":
+        return math.pi * g.diameter ** 2 / 4 * g.thickness
+    if g.shape == "box":
+        return g.size[0] * g.size[1] * g.size[2]
+    if g.shape == "cylinder":
+        return math.pi * g.radius ** 2 * g.height
+    if g.shape == "cone":
+        return math.pi * g.radius ** 2 * g.height / 3
+    if g.shape == "sphere":
+        return 4 / 3 * math.pi * g.radius ** 3
+    from .geometry import _slab_volume, solid_points
+
+    return _slab_volume(solid_points(g), 0.0, g.extents()[2])
+
+
+def check_supported(spec: ObjectSpec) -> None:
+    """Raise :class:`UnsupportedSpec` when ``spec`` lies outside the supported range (see the module doc)."""
+    g, m = spec.geometry, spec.material
+    for fld, lo, hi, unit in GEOMETRY_RANGE[g.shape]:
+        if fld == "size":
+            values = [(f"geometry.size[{i}]", v) for i, v in enumerate(g.size)]
+        elif fld == "vertices":
+            values = [(f"geometry.vertices (extent {'xyz'[i]})", v) for i, v in enumerate(g.extents())]
+        else:
+            values = [(f"geometry.{fld}", getattr(g, fld))]
+        for name, v in values:
+            if not lo <= v <= hi:
+                raise _refuse(spec, name, v, lo, hi, unit)
+    if g.shape == "rod" and g.length < MIN_ROD_ASPECT * g.diameter:
+        raise UnsupportedSpec(f"{spec.source or spec.name}: field 'geometry.length' = {g.length:g} m is under "
+                              f"{MIN_ROD_ASPECT:g} diameters ({MIN_ROD_ASPECT * g.diameter:g} m); a shorter rod is a "
+                              "solid (cylinder) in the lab's supported range (docs/lab.md)")
+    if g.shape in ("sheet", "disc"):
+        side = min(g.length, g.width) if g.shape == "sheet" else g.diameter
+        if g.thickness > MAX_SHEET_THICKNESS_RATIO * side:
+            raise UnsupportedSpec(f"{spec.source or spec.name}: field 'geometry.thickness' = {g.thickness:g} m is over "
+                                  f"{MAX_SHEET_THICKNESS_RATIO:g} of the smaller side ({MAX_SHEET_THICKNESS_RATIO * side:g} m); "
+                                  "a thicker plate is a solid (box or cylinder) in the lab's supported range (docs/lab.md)")
+    for fld, lo, hi, unit in MATERIAL_RANGE:
+        if m.rigid and fld != "friction":
+            continue
+        v = getattr(m, fld)
+        if not lo <= v <= hi:
+            raise _refuse(spec, f"material.{fld}", v, lo, hi, unit)
+    rho = m.mass / volume(spec)
+    if not DENSITY_RANGE[0] <= rho <= DENSITY_RANGE[1]:
+        raise UnsupportedSpec(f"{spec.source or spec.name}: field 'material.mass' = {m.mass:g} kg gives a density of "
+                              f"{rho:.4g} kg/m^3, outside the lab's supported range {DENSITY_RANGE[0]:g} to "
+                              f"{DENSITY_RANGE[1]:g} kg/m^3 (docs/lab.md)")

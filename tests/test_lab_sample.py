@@ -1,0 +1,167 @@
+"""The generator of unseen objects (``probeplan lab sample``) and the lab's supported range."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+
+from probeplan.bench.probing import user_specs, user_truth
+from probeplan.lab.ranges import UnsupportedSpec, check_supported
+from probeplan.lab.ranges import volume
+from probeplan.lab.sample import CLASSES, Robot, _span, behaves_as, materials_table, sample_objects, spec_of
+from probeplan.lab.spec import library_dir, load_spec_file, parse_spec
+from probeplan.model import Property
+
+
+@pytest.fixture(scope="module")
+def drawn():
+    return sample_objects(300, seed=11)
+
+
+def test_three_hundred_objects_spread_over_classes_and_materials(drawn):
+    assert len(drawn) == 300
+    per_class = {c: sum(o.cls == c for o in drawn) for c in CLASSES}
+    assert all(k >= 50 for k in per_class.values()), per_class
+    table = materials_table()["materials"]
+    used = {o.material for o in drawn}
+    assert used == set(table), set(table) - used
+    # every material of a class gets about its share, and more than one of its shapes is drawn
+    for c in CLASSES:
+        mats = [m for m in table if table[m]["class"] == c]
+        counts = [sum(o.material == m for o in drawn) for m in mats]
+        assert max(counts) <= 3 * min(counts), (c, dict(zip(mats, counts)))
+    for m, row in table.items():
+        if len(row["shapes"]) > 1:
+            assert len({o.shape for o in drawn if o.material == m}) > 1, m
+
+
+def test_every_drawn_object_is_a_valid_spec_inside_the_range_and_of_its_class(drawn):
+    robot = Robot.from_world()
+    table = materials_table()["materials"]
+    for o in drawn:
+        spec = spec_of(o)
+        check_supported(spec)
+        assert spec.dimension.value == {"rod": "1D", "sheet": "2D", "disc": "2D"}.get(o.shape, "3D")
+        g, m = spec.geometry, spec.material
+        row = table[o.material]
+        lo, hi = _span(row["young_modulus"])
+        assert lo * 0.999 <= m.young_modulus <= hi * 1.001, o.name
+        sizes = {"box": dict(zip("xyz", g.size))}.get(o.shape) or {k: getattr(g, k) for k in
+                                                                   {"rod": ("length", "diameter"),
+                                                                    "sheet": ("length", "width", "thickness"),
+                                                                    "disc": ("diameter", "thickness"),
+                                                                    "cylinder": ("radius", "height"),
+                                                                    "cone": ("radius", "height"),
+                                                                    "sphere": ("radius",)}[o.shape]}
+        rho = _span(row["density"])
+        assert rho[0] * 0.99 <= m.mass / volume(spec) <= rho[1] * 1.01, o.name
+        assert behaves_as(o.cls, o.shape, sizes, m.young_modulus, m.yield_strain, m.mass / volume(spec),
+                          m.friction, robot) == "", o.name
+
+
+def test_same_seed_same_set_other_seed_other_set():
+    a, b, c = sample_objects(40, seed=3), sample_objects(40, seed=3), sample_objects(40, seed=4)
+    assert [o.document for o in a] == [o.document for o in b]
+    assert [o.document for o in a] != [o.document for o in c]
+
+
+def test_the_class_check_follows_the_robot_not_the_material():
+    robot = Robot.from_world()
+    steel = dict(E=2.0e11, ey=0.002, density=7850, friction=0.5, robot=robot)
+    assert behaves_as("rigid", "rod", {"length": 0.25, "diameter": 0.012}, **steel) == ""
+    assert behaves_as("rigid", "rod", {"length": 0.25, "diameter": 0.001}, **steel) != ""   # a wire bends
+    foam = dict(ey=0.0, density=30, friction=0.9, robot=robot)
+    assert behaves_as("compressible", "box", {"x": 0.08, "y": 0.06, "z": 0.05}, E=6e3, **foam) == ""
+    assert "too stiff" in behaves_as("compressible", "box", {"x": 0.08, "y": 0.06, "z": 0.05}, E=6e6, **foam)
+    foil = dict(E=6.9e10, ey=0.0005, density=2700, friction=0.5, robot=robot)
+    assert behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 2e-5}, **foil) == ""
+    # a thick plate of the same aluminium does not crease under this robot
+    assert behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 0.004}, **foil) != ""
+
+
+def test_materials_table_cites_a_source_for_every_material():
+    table = materials_table()
+    for name, row in table["materials"].items():
+        assert row["source"] in table["sources"] and len(table["sources"][row["source"]]) > 20, name
+        for fld in ("young_modulus", "yield_strain", "density", "damping", "colours", "shapes", "description"):
+            assert fld in row, (name, fld)
+
+
+def test_cli_writes_specs_and_a_truth_file_the_benchmark_reads(cli, tmp_path):
+    out = tmp_path / "set"
+    code, stdout, err = cli("lab", "sample", "--n", "12", "--seed", "5", "--out", str(out), "--json")
+    assert code == 0, err
+    specs = user_specs(out)
+    truth = user_truth(out)
+    assert len(specs) == 12 and set(truth) == set(specs)
+    assert {p.value for p in truth.values()} == {f"is_{c}" for c in CLASSES}
+    for name, path in specs.items():
+        spec = load_spec_file(path)
+        assert spec.name == name
+    # the same command again refuses to mix sets, and --force replaces the files
+    code, _, err = cli("lab", "sample", "--n", "5", "--seed", "6", "--out", str(out))
+    assert code == 2 and err.startswith("probeplan: error:") and "--force" in err and len(err.strip().splitlines()) == 1
+    code, _, err = cli("lab", "sample", "--n", "5", "--seed", "6", "--out", str(out), "--force")
+    assert code == 0, err
+    assert len(user_specs(out)) == 5 and len(user_truth(out)) == 5
+    again = tmp_path / "again"
+    cli("lab", "sample", "--n", "5", "--seed", "6", "--out", str(again))
+    assert sorted(p.read_text() for p in again.glob("*.yaml")) == sorted(p.read_text() for p in out.glob("*.yaml"))
+
+
+def test_cli_rejects_a_bad_count(cli, tmp_path):
+    code, _, err = cli("lab", "sample", "--n", "0", "--out", str(tmp_path / "x"))
+    assert code == 2 and err.startswith("probeplan: error:") and "--n" in err
+
+
+# --------------------------------------------------------------------------- the supported range
+
+
+def _spec(**geometry_and_material):
+    geometry = geometry_and_material.pop("geometry")
+    material = {"young_modulus": 1e6, "damping": 0.02, "yield_strain": 0, "mass": 0.01, **geometry_and_material}
+    return parse_spec({"geometry": geometry, "appearance": {"rgba": [1, 0, 0, 1]}, "material": material}, "probe.yaml", "probe")
+
+
+def test_every_bundled_spec_lies_inside_the_range():
+    paths = sorted(library_dir().glob("*.yaml")) + sorted(library_dir().glob("*/*.yaml"))
+    specs = [p for p in paths if p.name != "truth.yaml"]
+    assert len(specs) > 30
+    for p in specs:
+        check_supported(load_spec_file(p))
+
+
+@pytest.mark.parametrize("geometry, material, field, bound", [
+    ({"shape": "rod", "length": 0.55, "diameter": 0.01}, {}, "geometry.length", "0.4 m"),
+    ({"shape": "rod", "length": 0.2, "diameter": 0.0002}, {"mass": 1e-4}, "geometry.diameter", "0.0005 m"),
+    ({"shape": "rod", "length": 0.06, "diameter": 0.02}, {}, "geometry.length", "diameters"),
+    ({"shape": "sheet", "length": 0.2, "width": 0.2, "thickness": 2e-6}, {"mass": 2e-4}, "geometry.thickness", "1e-05 m"),
+    ({"shape": "disc", "diameter": 0.05, "thickness": 0.015}, {"mass": 0.03}, "geometry.thickness", "smaller side"),
+    ({"shape": "box", "size": [0.3, 0.05, 0.05]}, {"mass": 0.5}, "geometry.size[0]", "0.2 m"),
+    ({"shape": "sphere", "radius": 0.03}, {"young_modulus": 50.0}, "material.young_modulus", "1000 Pa"),
+    ({"shape": "sphere", "radius": 0.03}, {"young_modulus": 1e12}, "material.young_modulus", "2.5e+11 Pa"),
+    ({"shape": "sphere", "radius": 0.03}, {"yield_strain": 0.2}, "material.yield_strain", "0.05"),
+    ({"shape": "sphere", "radius": 0.03}, {"damping": 1.5}, "material.damping", "0.2 s"),
+    ({"shape": "sphere", "radius": 0.03}, {"mass": 20.0}, "material.mass", "kg/m^3"),
+])
+def test_a_spec_outside_the_range_is_refused_naming_the_spec_field_and_range(geometry, material, field, bound):
+    with pytest.raises(UnsupportedSpec) as e:
+        check_supported(_spec(geometry=geometry, **material))
+    msg = str(e.value)
+    assert msg.startswith("probe.yaml: field ") and field in msg and bound in msg and "\n" not in msg
+
+
+def test_the_probe_command_refuses_an_out_of_range_spec_before_simulating(cli, tmp_path, monkeypatch):
+    import probeplan.lab.probing as probing
+
+    def no_simulation(*a, **k):
+        raise AssertionError("simulated an unsupported spec")
+
+    monkeypatch.setattr(probing.Station, "run", no_simulation)
+    path = tmp_path / "beam.yaml"
+    path.write_text(yaml.safe_dump({"geometry": {"shape": "rod", "length": 0.5, "diameter": 0.02},
+                                    "appearance": {"rgba": [0.2, 0.4, 0.8, 1]},
+                                    "material": {"young_modulus": 1e10, "mass": 0.1}}))
+    code, _, err = cli("probe", "--spec", str(path), "--out", str(tmp_path / "out"))
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert str(path) in err and "geometry.length" in err and "0.03 m to 0.4 m" in err
