@@ -67,6 +67,9 @@ class ObjectModel:
     bodies: list[BodyPart]
     self_collide: bool
     extents: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: With self-collision, bodies up to this many places apart do not collide (neighbours never do): a thick
+    #: rod's capsules reach past their neighbours at rest, and a rod cannot bend tighter than its thickness.
+    exclude_within: int = 1
 
 
 # --------------------------------------------------------------------------- convex helpers
@@ -226,7 +229,10 @@ def _rod(spec: ObjectSpec, n: int) -> ObjectModel:
         geom = GeomPart("capsule", (r,), fromto=(lo, 0, 0, hi, 0, 0), volume=math.pi * r * r * seg)
         joint = None if i == 0 else _spring(mat, k, theta_y, "hinge", (0, 0, 1), (a - xc, 0, 0))
         bodies.append(BodyPart((xc, 0, r), [geom], mat.mass / n, joint))
-    return ObjectModel(bodies, self_collide=True, extents=g.extents())
+    # Capsules i and j (j > i + 1) are (j - i - 1) segments apart along the rod, less their two end caps: those
+    # closer than a diameter plus a millimetre touch at rest, so they are excluded from colliding.
+    within = 1 + math.floor((d + 0.001) / seg)
+    return ObjectModel(bodies, self_collide=True, extents=g.extents(), exclude_within=within)
 
 
 def _sheet(spec: ObjectSpec, n: int) -> ObjectModel:

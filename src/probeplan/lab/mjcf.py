@@ -162,10 +162,12 @@ def add_object(x: Xml, spec: ObjectSpec, model: ObjectModel, prefix: str, pos, y
         closing.append("</body>")
         parent_pos = bpos
     x.bodies.append("".join(opening) + "".join(reversed(closing)))
-    if not model.self_collide:
-        for i in range(len(names)):
-            for j in range(i + 2, len(names)):
-                x.contact.append(f'<exclude body1="{names[i]}" body2="{names[j]}"/>')
+    # MuJoCo never lets a body collide with its parent; a chain without self-collision excludes every other
+    # pair, one with it the pairs that would touch at rest (ObjectModel.exclude_within).
+    reach = len(names) if not model.self_collide else model.exclude_within
+    for i in range(len(names)):
+        for j in range(i + 2, min(len(names), i + reach + 1)):
+            x.contact.append(f'<exclude body1="{names[i]}" body2="{names[j]}"/>')
     return names
 
 

@@ -38,6 +38,8 @@ from .spec import ObjectSpec
 from .world import camera_poses, light_poses, rng_for
 
 EES = ("ee_a", "ee_b")
+#: Parts of one object overlapping by more than this at t = 0 make a model that cannot be built.
+BUILD_OVERLAP = 0.0005
 
 
 @dataclass
@@ -90,6 +92,7 @@ class Station:
         check_supported(spec)        # a spec outside the supported range is refused before anything is built
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
         self._stopped: Pose | None = None       # where a force-limited motion stopped, once it has
+        self.object_states: dict[str, np.ndarray] = {}   # phase -> object body positions (see _keep_state)
         sim = cfg["simulation"]
         # The material model decides how the object is simulated; everything after this runs the same for both.
         self.flex = spec.material.model == "flex" and not spec.material.rigid
@@ -123,6 +126,7 @@ class Station:
         self._ee_body = {ee: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, ee) for ee in EES}
         self._obj_bodies = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in self.body_names])
         self._is_obj_geom = np.isin(m.geom_bodyid, self._obj_bodies)
+        self._check_built()
         if self.flex:
             self._weld = {}
             self._grips = {ee: [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, f"grasp_{ee}_{k}")
@@ -352,6 +356,22 @@ class Station:
             for a, v in zip(self._act[ee], vals):
                 self.data.ctrl[a] = v
 
+    def _check_built(self) -> None:
+        """Refuse a model whose own parts overlap before anything moves: that is a model that cannot be built,
+        not an instability, and simulating it would push the parts apart violently."""
+        from .ranges import UnsupportedSpec
+
+        d = self.data
+        if self.flex or not d.ncon:
+            return
+        con = d.contact[: d.ncon]
+        own = self._is_obj_geom[con.geom1] & self._is_obj_geom[con.geom2]
+        if np.any(own) and -float(np.min(con.dist[own])) > BUILD_OVERLAP:
+            depth = -float(np.min(con.dist[own]))
+            raise UnsupportedSpec(f"{self.spec.source or self.spec.name}: the {self.spec.geometry.shape} model cannot be built: "
+                                  f"its parts overlap by {depth * 1000:.1f} mm at t=0 (geometry "
+                                  f"{', '.join(f'{v:g}' for v in self.spec.geometry.extents())} m)")
+
     def _check(self, t: float) -> None:
         """Stop with the object's name when the simulation stops being physical."""
         d, lim = self.data, self.cfg["simulation"]
@@ -380,6 +400,13 @@ class Station:
         if problem:
             raise ProbeFailed(f"simulation of {self.label} became unstable during {self.action.value} at "
                                  f"t={t:.2f} s: {problem}")
+
+    def _keep_state(self, phase: str) -> None:
+        """The simulator's own state of the object at a capture (its bodies' world positions), for fidelity tests.
+
+        Kept on the station only: a probe record carries what a robot senses, never this.
+        """
+        self.object_states[phase] = self.data.xpos[self._obj_bodies].copy()
 
     def _render(self, hidden=()) -> dict[str, np.ndarray]:
         return {v: self.renderer.render(self.data, v, hidden_groups=hidden) for v in self.cameras}
@@ -431,6 +458,7 @@ class Station:
                     phases.append(seg.phase)
             self._check(t)
             if seg.phase == "settle":
+                self._keep_state("before")
                 images["before"] = self._render()
                 background = self._render(hidden=(GROUP_OBJECT, GROUP_ROBOT))  # the empty station
                 # look where the object lies before reaching for it; the robot knows where its own arms
@@ -441,7 +469,9 @@ class Station:
                     plan = self.plan()
                     segments = list(plan.segments[1:])
             elif seg.phase == "hold":
+                self._keep_state("during")
                 images["during"] = self._render()
+        self._keep_state("after")
         images["after"] = self._render()
         sensing = SensingSeries(np.array(times), np.array(pos), np.array(force), phases,
                                 {k: np.array(v) for k, v in extra.items()})

@@ -1,0 +1,11 @@
+name: lookalike_hard
+description: "a white hard-plastic cylinder (ABS)"
+geometry: {shape: cylinder, radius: 0.030, height: 0.070}
+appearance: {rgba: [0.93, 0.93, 0.90, 1.0], specular: 0.1, shininess: 0.1}
+material:
+  young_modulus: 2.3e9   # Pa, ABS
+  damping: 0.003
+  yield_strain: 0.02
+  poisson: 0.35
+  mass: 0.21
+  friction: 0.9

@@ -1,0 +1,58 @@
+"""Physical fidelity of the lab, judged from the simulator's own state (not through the prober).
+
+Each class of object must behave qualitatively like the real thing: a plastic sheet
+keeps its fold, a plastic rod its bend, an elastic rod springs back, cloth and
+rubber sheets unfold again, a foam recovers its height, clay keeps its dent, a
+rigid body does not deform (``probeplan.lab.fidelity``: the fraction of the
+deformation that is kept after recover and release).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from probeplan.lab import geometry
+from probeplan.lab.fidelity import probe_with_state
+from probeplan.lab.ranges import UnsupportedSpec
+from probeplan.lab.spec import library_dir, load_spec_file
+from probeplan.model import ProbeAction
+
+EVERYDAY = library_dir() / "everyday"
+
+
+def everyday(name: str):
+    return load_spec_file(EVERYDAY / f"{name}.yaml")
+
+
+def test_a_thick_rod_probes_and_springs_back():
+    # a 2 cm garden hose, 18 cm long: its capsules reach past their neighbours at rest
+    spec = everyday("hose_piece")
+    assert spec.geometry.diameter > spec.geometry.length / 12
+    record, fid = probe_with_state(spec, seed=1)
+    assert fid.during > 60            # visibly bent by the arm
+    assert fid.kept < 0.1             # and straight again after release
+    assert record.sensing.extra["grippers_closed"].max() == 2
+
+
+def test_a_model_whose_parts_overlap_at_rest_is_refused_as_a_build_problem(monkeypatch):
+    import probeplan.lab.probing as probing
+
+    real = geometry._rod
+
+    def without_exclusions(spec, n):
+        model = real(spec, n)
+        model.exclude_within = 1
+        return model
+
+    monkeypatch.setattr(geometry, "_rod", without_exclusions)
+    monkeypatch.setattr(probing.Station, "run", lambda self: pytest.fail("simulated a model that cannot be built"))
+    with pytest.raises(UnsupportedSpec) as e:
+        probe_with_state(everyday("hose_piece"))
+    msg = str(e.value)
+    assert "hose_piece.yaml" in msg and "cannot be built" in msg and "overlap" in msg and "t=0" in msg
+    assert "unstable" not in msg
+
+
+def test_fidelity_measures_read_a_straight_rigid_rod_as_undeformed():
+    record, fid = probe_with_state(everyday("steel_rod"), ProbeAction.BEND)
+    assert fid.before < 1.0 and fid.during < 3.0 and fid.after < 1.0
