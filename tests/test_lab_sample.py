@@ -143,6 +143,9 @@ def test_every_bundled_spec_lies_inside_the_range():
     ({"shape": "sphere", "radius": 0.03}, {"yield_strain": 0.2}, "material.yield_strain", "0.05"),
     ({"shape": "sphere", "radius": 0.03}, {"damping": 1.5}, "material.damping", "0.2 s"),
     ({"shape": "sphere", "radius": 0.03}, {"mass": 20.0}, "material.mass", "kg/m^3"),
+    # a springy nylon line would snap back through the table when let go
+    ({"shape": "rod", "length": 0.2, "diameter": 0.0009}, {"young_modulus": 3e9, "mass": 1.4e-4},
+     "material.young_modulus", "snap back"),
 ])
 def test_a_spec_outside_the_range_is_refused_naming_the_spec_field_and_range(geometry, material, field, bound):
     with pytest.raises(UnsupportedSpec) as e:
@@ -165,3 +168,23 @@ def test_the_probe_command_refuses_an_out_of_range_spec_before_simulating(cli, t
     code, _, err = cli("probe", "--spec", str(path), "--out", str(tmp_path / "out"))
     assert code == 2 and len(err.strip().splitlines()) == 1
     assert str(path) in err and "geometry.length" in err and "0.03 m to 0.4 m" in err
+
+
+def test_bench_lab_times_a_generated_set_and_names_failed_probes(cli, tmp_path):
+    import json
+
+    out = tmp_path / "set"
+    assert cli("lab", "sample", "--n", "5", "--seed", "2", "--out", str(out))[0] == 0
+    beam = out / "zz_beam.yaml"     # outside the supported range: its probe fails and is named, not dropped
+    beam.write_text(yaml.safe_dump({"geometry": {"shape": "rod", "length": 0.5, "diameter": 0.02},
+                                    "appearance": {"rgba": [0.2, 0.4, 0.8, 1]},
+                                    "material": {"young_modulus": 1e10, "mass": 0.1}}))
+    code, stdout, err = cli("bench", "lab", "--objects", str(out), "--no-scene", "--json")
+    assert code == 0, err
+    r = json.loads(stdout)
+    p = r["probe"]
+    assert p["count"] == 6 and p["failed"] == 1 and "scene" not in r
+    assert p["failures"][0]["spec"] == str(beam) and "geometry.length" in p["failures"][0]["error"]
+    assert sorted(p["per_class"]) == sorted(f"is_{c}" for c in CLASSES)
+    assert all(v["count"] == 1 for v in p["per_class"].values())
+    assert p["meets_target"] is False

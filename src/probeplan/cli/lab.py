@@ -142,8 +142,10 @@ def probe_cmd(
 @bench_app.command("lab")
 def bench_lab(
     trials: int = typer.Option(1, "--trials", "-T", metavar="N", min=1, help="Probes per object."),
-    objects: str = typer.Option("all", "--objects", metavar="LIST", help="Comma-separated spec names, or 'all' for the bundled library."),
+    objects: str = typer.Option("all", "--objects", metavar="LIST|DIR", help="Comma-separated spec names, 'all' for the "
+                                "bundled library, or a directory of spec files (e.g. one written by 'probeplan lab sample')."),
     instance: int = typer.Option(8, "--instance", metavar="N", help="Paper instance for the scene timing (8 has 7 objects)."),
+    no_scene: bool = typer.Option(False, "--no-scene", help="Time the probes only, not the 7-object scene."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR", help="Directory for bench_lab.json."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
@@ -159,60 +161,94 @@ def bench_lab(
 
     if trials < 1:
         raise ProbeplanError("--trials must be at least 1")
-    names = list(library_names()) if objects == "all" else [n.strip() for n in objects.split(",") if n.strip()]
-    specs = [resolve_spec(n) for n in names]
+    truth: dict = {}
+    if Path(objects).is_dir():
+        from ..bench.probing import user_specs, user_truth
+        from ..lab.spec import load_spec_file
+
+        specs = [load_spec_file(p) for p in user_specs(objects).values()]
+        truth = {k: v.value for k, v in user_truth(objects).items()}
+    else:
+        names = list(library_names()) if objects == "all" else [n.strip() for n in objects.split(",") if n.strip()]
+        specs = [resolve_spec(n) for n in names]
 
     scene_times = []
-    with labs.create("mujoco") as lab:
-        for k in range(max(trials, 3)):
-            t0 = time.perf_counter()
-            lab.setup(instance_scene(instance), seed=k)
-            lab.capture()
-            scene_times.append(time.perf_counter() - t0)
-        n_objects = len(lab.layout())
+    n_objects = 0
+    if not no_scene:
+        with labs.create("mujoco") as lab:
+            for k in range(max(trials, 3)):
+                t0 = time.perf_counter()
+                lab.setup(instance_scene(instance), seed=k)
+                lab.capture()
+                scene_times.append(time.perf_counter() - t0)
+            n_objects = len(lab.layout())
     rss_scene = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
-    probes = []
+    probes, failures = [], []
     for spec in specs:
         act = ProbeAction.for_dimension(spec.dimension)
         for k in range(trials):
-            r = probe_spec(spec, act, seed=k)
+            t0 = time.perf_counter()
+            try:
+                r = probe_spec(spec, act, seed=k)
+            except ProbeplanError as e:     # a failed probe is counted and named, never dropped
+                failures.append({"object": spec.name, "spec": spec.source, "action": act.value, "seed": k,
+                                 "error": str(e), "wall_time_s": round(time.perf_counter() - t0, 3)})
+                continue
             probes.append({"object": spec.name, "action": act.value, "seed": k, "wall_time_s": round(r.wall_time_s, 3),
-                           "sim_time_s": round(r.sim_time_s, 3), "real_time_factor": round(r.sim_time_s / r.wall_time_s, 3)})
+                           "sim_time_s": round(r.sim_time_s, 3), "real_time_factor": round(r.sim_time_s / r.wall_time_s, 3),
+                           **({"class": truth[spec.name]} if spec.name in truth else {})})
+    if not probes:
+        raise ProbeplanError(f"every probe failed ({len(failures)}); first: {failures[0]['error']}")
     walls = [p["wall_time_s"] for p in probes]
     rss_all = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    per_class = {}
+    for c in sorted({p["class"] for p in probes if "class" in p}):
+        w = [p["wall_time_s"] for p in probes if p.get("class") == c]
+        per_class[c] = {"count": len(w), "median": round(statistics.median(w), 3), "max": round(max(w), 3)}
     result = {
         "probe": {
-            "count": len(probes),
+            "count": len(probes) + len(failures),
+            "failed": len(failures),
             "wall_time_s": {"median": round(statistics.median(walls), 3), "max": round(max(walls), 3)},
             "real_time_factor": {"median": round(statistics.median(p["real_time_factor"] for p in probes), 3),
                                  "min": round(min(p["real_time_factor"] for p in probes), 3)},
             "target_wall_time_s": 5.0,
-            "meets_target": max(walls) <= 5.0,
+            "target_median_wall_time_s": 1.0,
+            "meets_target": not failures and max(walls) <= 5.0 and statistics.median(walls) <= 1.0,
+            "per_class": per_class,
+            "failures": failures,
             "runs": probes,
         },
-        "scene": {
+        "memory": {"peak_rss_mb_after_scene": round(rss_scene, 1), "peak_rss_mb": round(rss_all, 1),
+                   "target_mb": 2048, "meets_target": rss_all < 2048},
+    }
+    if scene_times:
+        result["scene"] = {
             "instance": instance, "objects": n_objects,
             "first_s": round(scene_times[0], 3),
             "warm_median_s": round(statistics.median(scene_times[1:]), 3),
             "max_s": round(max(scene_times), 3),
             "target_s": 2.0,
             "meets_target": max(scene_times) <= 2.0,
-        },
-        "memory": {"peak_rss_mb_after_scene": round(rss_scene, 1), "peak_rss_mb": round(rss_all, 1),
-                   "target_mb": 2048, "meets_target": rss_all < 2048},
-    }
+        }
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         write_atomically(out / "bench_lab.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
-        p, s, m = r["probe"], r["scene"], r["memory"]
-        console.print(f"probe ({p['count']} runs): wall median {p['wall_time_s']['median']:.2f} s, max "
-                      f"{p['wall_time_s']['max']:.2f} s (target 5 s), real-time factor median "
-                      f"{p['real_time_factor']['median']:.2f}", soft_wrap=True)
-        console.print(f"scene ({s['objects']} objects, both views): first {s['first_s']:.2f} s, warm median "
-                      f"{s['warm_median_s']:.2f} s, max {s['max_s']:.2f} s (target 2 s)", soft_wrap=True)
+        p, m = r["probe"], r["memory"]
+        console.print(f"probe ({p['count']} runs, {p['failed']} failed): wall median {p['wall_time_s']['median']:.2f} s, "
+                      f"max {p['wall_time_s']['max']:.2f} s (target: every probe <= 5 s, median <= 1 s), real-time "
+                      f"factor median {p['real_time_factor']['median']:.2f}", soft_wrap=True)
+        for c, v in p["per_class"].items():
+            console.print(f"  {c}: {v['count']} probes, median {v['median']:.2f} s, max {v['max']:.2f} s", soft_wrap=True)
+        for fl in p["failures"]:
+            console.print(f"  FAILED {fl['spec']} ({fl['action']}, seed {fl['seed']}): {fl['error']}", soft_wrap=True)
+        if "scene" in r:
+            s = r["scene"]
+            console.print(f"scene ({s['objects']} objects, both views): first {s['first_s']:.2f} s, warm median "
+                          f"{s['warm_median_s']:.2f} s, max {s['max_s']:.2f} s (target 2 s)", soft_wrap=True)
         console.print(f"memory: peak RSS {m['peak_rss_mb_after_scene']:.0f} MB after the scene, "
                       f"{m['peak_rss_mb']:.0f} MB overall (target < 2048 MB)", soft_wrap=True)
 

@@ -200,43 +200,6 @@ materials:
     shapes:
       rod: {diameter: [0.008, 0.022]}
     colours: [[0.20, 0.60, 0.20, 1], [0.10, 0.30, 0.75, 1], [0.95, 0.60, 0.10, 1]]
-  nylon:
-    class: bendable
-    description: nylon line or rod
-    young_modulus: [2.0e9, 3.5e9]      # nylon 6/6
-    yield_strain: [0.02, 0.03]         # yield 60-80 MPa / modulus
-    density: [1130, 1150]
-    damping: 0.01
-    poisson: 0.39
-    source: polymer
-    shapes:
-      rod: {length: [0.15, 0.30], diameter: [0.0008, 0.0025]}
-    colours: [[0.92, 0.92, 0.86, 1], [0.10, 0.55, 0.85, 1], [0.95, 0.30, 0.20, 1]]
-  fibreglass:
-    class: bendable
-    description: fibreglass rod
-    young_modulus: [3.0e10, 4.0e10]    # unidirectional glass/epoxy, axial
-    yield_strain: [0.015, 0.02]        # linear elastic to failure at about 2 %; taken as the limit of elasticity
-    density: [1900, 2000]
-    damping: 0.005
-    poisson: 0.28
-    source: ashby
-    shapes:
-      rod: {length: [0.20, 0.30], diameter: [0.0015, 0.003]}
-    colours: [[0.95, 0.80, 0.10, 1], [0.90, 0.90, 0.85, 1], [0.95, 0.35, 0.10, 1]]
-  spring_steel:
-    class: bendable
-    description: spring-steel wire
-    young_modulus: [2.0e11, 2.1e11]
-    yield_strain: [0.006, 0.008]       # music wire, yield about 1.2-1.6 GPa / modulus
-    density: 7850
-    damping: 0.002
-    poisson: 0.29
-    source: callister
-    shapes:
-      rod: {length: [0.20, 0.30], diameter: [0.0005, 0.0009]}
-    colours: [[0.55, 0.56, 0.60, 1], [0.20, 0.20, 0.22, 1]]
-
   # ---------------------------------------------------------------- foldable (elastic sheets)
   cotton_cloth:
     class: foldable

@@ -42,6 +42,12 @@ MATERIAL_RANGE = (
 DENSITY_RANGE = (5.0, 20000.0)
 
 
+#: An elastic rod let go from the bend snaps back at most this many of its own radii per time step: a springy, thin,
+#: light rod that snaps back faster passes through the table or whips off it in the simulation (nylon line,
+#: fibreglass rods and spring-steel wire under 3 mm all did, at 7-120 m/s).
+MAX_SNAP_RADII = 1.0
+
+
 class UnsupportedSpec(ProbeplanError):
     """A spec outside the lab's supported range, or one whose model cannot be built: refused before simulating."""
 
@@ -106,8 +112,41 @@ def check_supported(spec: ObjectSpec) -> None:
         v = getattr(m, fld)
         if not lo <= v <= hi:
             raise _refuse(spec, f"material.{fld}", v, lo, hi, unit)
+    if g.shape == "rod" and not m.rigid:
+        _check_snap(spec)
     rho = m.mass / volume(spec)
     if not DENSITY_RANGE[0] <= rho <= DENSITY_RANGE[1]:
         raise UnsupportedSpec(f"{spec.source or spec.name}: field 'material.mass' = {m.mass:g} kg gives a density of "
                               f"{rho:.4g} kg/m^3, outside the lab's supported range {DENSITY_RANGE[0]:g} to "
                               f"{DENSITY_RANGE[1]:g} kg/m^3 (docs/lab.md)")
+
+
+def _check_snap(spec: ObjectSpec) -> None:
+    """Refuse an elastic rod that the bend leaves with more stored energy than the lab can let go of.
+
+    The bend turns the rod by the bend angle and recover undoes part of it; the rod is let go still bent by
+    theta. Bent uniformly it stores U = E I theta^2 / (2 L) and snaps back at about v = sqrt(2 U / m). A rod
+    that yields in the bend keeps most of the bend and stores far less; it is not checked.
+    """
+    from .world import world_config
+
+    cfg = world_config()
+    bend = cfg["actions"]["bend"]
+    dt = float(cfg["simulation"]["timestep"])
+    g, m = spec.geometry, spec.material
+    theta = math.radians(float(bend["angle"])) * (1 - float(bend["recover_fraction"]))
+    total = math.radians(float(bend["angle"]))
+    if m.yield_strain > 0 and g.diameter * total / (2 * g.length) > m.yield_strain:
+        return                                         # it yields: a plastic rod keeps its bend
+    inertia = math.pi * g.diameter ** 4 / 64
+    arm = cfg["end_effector"]["moving"]
+    if m.young_modulus * inertia * total / g.length > float(arm["max_force"]) * g.length + float(arm["max_torque"]):
+        return                                         # too stiff for the arm to bend: it barely deflects
+    v = theta * math.sqrt(m.young_modulus * inertia / (m.mass * g.length))
+    v_max = MAX_SNAP_RADII * g.diameter / 2 / dt
+    if v > v_max:
+        e_max = (v_max / theta) ** 2 * m.mass * g.length / inertia
+        raise UnsupportedSpec(f"{spec.source or spec.name}: field 'material.young_modulus' = {m.young_modulus:g} Pa makes this "
+                              f"{g.diameter * 1000:g} mm elastic rod snap back at {v:.1f} m/s when let go, more than its "
+                              f"radius per {dt * 1000:g} ms step; the lab's supported range for it is 1000 Pa to "
+                              f"{e_max:.3g} Pa (docs/lab.md)")
