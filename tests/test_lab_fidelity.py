@@ -56,3 +56,40 @@ def test_a_model_whose_parts_overlap_at_rest_is_refused_as_a_build_problem(monke
 def test_fidelity_measures_read_a_straight_rigid_rod_as_undeformed():
     record, fid = probe_with_state(everyday("steel_rod"), ProbeAction.BEND)
     assert fid.before < 1.0 and fid.during < 3.0 and fid.after < 1.0
+
+
+FIDELITY_CASES = [
+    # (spec, class): every class, each shape family and both material models
+    ("everyday/pine_block", "rigid"), ("everyday/lookalike_hard", "rigid"),
+    ("everyday/pu_cord", "bendable"),
+    ("everyday/neoprene_sheet", "foldable"), ("everyday/large_napkin", "foldable"), ("flex/flex_cloth", "foldable"),
+    ("everyday/lookalike_foam", "compressible"), ("everyday/slow_foam", "compressible"),
+    ("everyday/sponge_flex", "compressible"),
+    ("everyday/clay_cube", "plastic"), ("everyday/lookalike_dough", "plastic"), ("everyday/lead_wire", "plastic"),
+    ("paper_06", "plastic"), ("lookalike_C", "plastic"), ("flex/flex_paper", "plastic"),
+]
+
+
+@pytest.mark.parametrize("name, cls", FIDELITY_CASES)
+def test_each_class_behaves_like_the_real_object(name, cls):
+    from probeplan.lab.fidelity import judge
+
+    spec = load_spec_file(library_dir() / f"{name}.yaml")
+    _, fid = probe_with_state(spec, seed=2)
+    assert judge(cls, fid) == "", (name, fid)
+    if cls == "plastic" and fid.action == "push":
+        assert fid.kept > 0.8            # clay keeps its dent: at most the elastic part comes back
+    if cls == "compressible":
+        assert abs(fid.after - fid.before) < 0.002   # the foam is back to its height within 2 mm
+    if cls == "rigid":
+        assert abs(fid.after - fid.before) < 0.001
+
+
+def test_the_fidelity_judge_tells_a_fold_kept_from_one_undone():
+    from probeplan.lab.fidelity import Fidelity, judge
+
+    kept_fold, undone_fold = Fidelity("fold", 0.0, 170.0, 80.0), Fidelity("fold", 0.0, 170.0, 2.0)
+    assert judge("plastic", kept_fold) == "" and "kept 0.01" in judge("plastic", undone_fold)
+    assert judge("foldable", undone_fold) == "" and judge("foldable", kept_fold) != ""
+    assert "rigid object changed" in judge("rigid", Fidelity("push", 0.05, 0.04, 0.05))
+    assert "changed only" in judge("compressible", Fidelity("push", 0.05, 0.049, 0.05))

@@ -74,7 +74,9 @@ def test_the_class_check_follows_the_robot_not_the_material():
     assert behaves_as("compressible", "box", {"x": 0.08, "y": 0.06, "z": 0.05}, E=6e3, **foam) == ""
     assert "too stiff" in behaves_as("compressible", "box", {"x": 0.08, "y": 0.06, "z": 0.05}, E=6e6, **foam)
     foil = dict(E=6.9e10, ey=0.0005, density=2700, friction=0.5, robot=robot)
-    assert behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 2e-5}, **foil) == ""
+    assert behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 8e-5}, **foil) == ""
+    # 16 um kitchen foil is bent too gently by a fold that does not press the crease
+    assert "would not crease" in behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 1.6e-5}, **foil)
     # a thick plate of the same aluminium does not crease under this robot
     assert behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 0.004}, **foil) != ""
 

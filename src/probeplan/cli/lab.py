@@ -154,7 +154,8 @@ def bench_lab(
     import statistics
 
     from ..lab import labs
-    from ..lab.simulator import instance_scene, probe_spec
+    from ..lab.fidelity import judge, probe_with_state
+    from ..lab.simulator import instance_scene
     from ..lab.spec import library_names, resolve_spec
     from ..model import ProbeAction
     from .common import dumps
@@ -190,22 +191,34 @@ def bench_lab(
         for k in range(trials):
             t0 = time.perf_counter()
             try:
-                r = probe_spec(spec, act, seed=k)
+                # the same probe as probe_spec, keeping the simulator's own state for the fidelity measures
+                r, fid = probe_with_state(spec, act, seed=k)
             except ProbeplanError as e:     # a failed probe is counted and named, never dropped
                 failures.append({"object": spec.name, "spec": spec.source, "action": act.value, "seed": k,
                                  "error": str(e), "wall_time_s": round(time.perf_counter() - t0, 3)})
                 continue
-            probes.append({"object": spec.name, "action": act.value, "seed": k, "wall_time_s": round(r.wall_time_s, 3),
-                           "sim_time_s": round(r.sim_time_s, 3), "real_time_factor": round(r.sim_time_s / r.wall_time_s, 3),
-                           **({"class": truth[spec.name]} if spec.name in truth else {})})
+            wall = time.perf_counter() - t0
+            row = {"object": spec.name, "action": act.value, "seed": k, "wall_time_s": round(wall, 3),
+                   "sim_time_s": round(r.sim_time_s, 3), "real_time_factor": round(r.sim_time_s / wall, 3),
+                   "fidelity": {"before": round(fid.before, 4), "during": round(fid.during, 4),
+                                "after": round(fid.after, 4), "kept": round(fid.kept, 3)}}
+            if spec.name in truth:
+                row["class"] = truth[spec.name]
+                row["fidelity"]["unfaithful"] = judge(truth[spec.name].removeprefix("is_"), fid)
+            probes.append(row)
     if not probes:
         raise ProbeplanError(f"every probe failed ({len(failures)}); first: {failures[0]['error']}")
     walls = [p["wall_time_s"] for p in probes]
     rss_all = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     per_class = {}
     for c in sorted({p["class"] for p in probes if "class" in p}):
-        w = [p["wall_time_s"] for p in probes if p.get("class") == c]
-        per_class[c] = {"count": len(w), "median": round(statistics.median(w), 3), "max": round(max(w), 3)}
+        rows = [p for p in probes if p.get("class") == c]
+        w = [p["wall_time_s"] for p in rows]
+        kept = [p["fidelity"]["kept"] for p in rows]
+        per_class[c] = {"count": len(w), "median": round(statistics.median(w), 3), "max": round(max(w), 3),
+                        "kept": {"min": min(kept), "median": round(statistics.median(kept), 3), "max": max(kept)},
+                        "unfaithful": [f"{p['object']} (seed {p['seed']}): {p['fidelity']['unfaithful']}"
+                                       for p in rows if p["fidelity"]["unfaithful"]]}
     result = {
         "probe": {
             "count": len(probes) + len(failures),
@@ -242,7 +255,11 @@ def bench_lab(
                       f"max {p['wall_time_s']['max']:.2f} s (target: every probe <= 5 s, median <= 1 s), real-time "
                       f"factor median {p['real_time_factor']['median']:.2f}", soft_wrap=True)
         for c, v in p["per_class"].items():
-            console.print(f"  {c}: {v['count']} probes, median {v['median']:.2f} s, max {v['max']:.2f} s", soft_wrap=True)
+            console.print(f"  {c}: {v['count']} probes, median {v['median']:.2f} s, max {v['max']:.2f} s; kept "
+                          f"{v['kept']['min']:.2f}-{v['kept']['max']:.2f} (median {v['kept']['median']:.2f}), "
+                          f"{len(v['unfaithful'])} unfaithful", soft_wrap=True)
+            for u in v["unfaithful"]:
+                console.print(f"    unfaithful: {u}", soft_wrap=True)
         for fl in p["failures"]:
             console.print(f"  FAILED {fl['spec']} ({fl['action']}, seed {fl['seed']}): {fl['error']}", soft_wrap=True)
         if "scene" in r:

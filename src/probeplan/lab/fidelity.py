@@ -85,3 +85,26 @@ def probe_with_state(spec: ObjectSpec, action: ProbeAction | None = None, seed: 
     station = Station(spec, target, action, world if world is not None else world_config(), seed, spec.name)
     record = station.run()
     return record, measure(station.object_states, action, station.table_h)
+
+
+#: What each property class does, in these measures (docs/lab.md, "Physical fidelity"): the least change during
+#: the action a deformable shows (degrees for bend and fold, a fraction of the height for push), and the range of
+#: the fraction it keeps. A rigid object changes less than the rigid bound.
+RIGID_MAX_CHANGE = {"bend": 5.0, "fold": 5.0, "push": 0.03}
+MIN_CHANGE = {"bend": 30.0, "fold": 60.0, "push": 0.08}
+KEPT = {"bendable": (0.0, 0.15), "foldable": (0.0, 0.2), "compressible": (0.0, 0.1), "plastic": (0.3, 10.0)}
+
+
+def judge(cls: str, fid: Fidelity) -> str:
+    """Why ``fid`` is not what an object of class ``cls`` does ('' when it is)."""
+    change = fid.change_during / fid.before if fid.action == "push" and fid.before > 0 else fid.change_during
+    unit = " of its height" if fid.action == "push" else " deg"
+    if cls == "rigid":
+        bound = RIGID_MAX_CHANGE[fid.action]
+        return "" if change <= bound else f"a rigid object changed by {change:.3g}{unit} (at most {bound:g})"
+    if change < MIN_CHANGE[fid.action]:
+        return f"changed only {change:.3g}{unit} during {fid.action} (at least {MIN_CHANGE[fid.action]:g})"
+    lo, hi = KEPT[cls]
+    if not lo <= fid.kept <= hi:
+        return f"kept {fid.kept:.2f} of the change (a {cls} object keeps {lo:g} to {min(hi, 1.0):g})"
+    return ""

@@ -10,9 +10,12 @@ sheet:                      # rectangles and discs: 2D shells with bending and s
   selfcollide: auto         # a folded sheet lies on itself
 
 solid:                      # boxes, cylinders, cones, spheres: 3D solids
-  spacing: 0.03             # target distance between surface vertices (collision and rendering mesh)
+  # Target distance between surface vertices (collision and rendering mesh): under the pushing pad's radius
+  # (1.8 cm), so the pad always rests on vertices. At 3 cm a 11 x 7 cm sponge's top had 4 x 3 vertices and the
+  # pad sank 6 mm between them under a 12 N push.
+  spacing: 0.015
   min_points: 2             # per box side
-  max_points: 4
+  max_points: 8
   ring_points: 12           # vertices around a cylinder, cone or sphere ring
   # The elastic degrees of freedom: a trilinear lattice of nodes over the bounding box, so the cost does
   # not grow with the mesh. Two cells across the footprint let the middle of the top dent under the pad.

@@ -327,7 +327,7 @@ materials:
   # ---------------------------------------------------------------- plastic (keep the deformation)
   aluminium_foil:
     class: plastic
-    description: household aluminium foil (8011-O)
+    description: heavy aluminium foil (8011-O, tray and lid stock)
     young_modulus: [6.8e10, 7.0e10]
     yield_strain: [0.0004, 0.0006]     # yield about 30-40 MPa, O temper
     density: 2700
@@ -335,7 +335,7 @@ materials:
     poisson: 0.33
     source: asm
     shapes:
-      sheet: {thickness: [0.000011, 0.000025]}
+      sheet: {thickness: [0.00005, 0.0001]}   # household foil (11-25 um) keeps only a faint crease from this robot's unpressed fold (docs/lab.md)
     colours: [[0.80, 0.81, 0.84, 1], [0.72, 0.73, 0.76, 1]]
   aluminium_sheet:
     class: plastic
@@ -379,7 +379,7 @@ materials:
     colours: [[0.42, 0.43, 0.46, 1], [0.55, 0.56, 0.58, 1]]
   paper:
     class: plastic
-    description: paper (office, craft or kraft)
+    description: paper and card (heavy craft paper to thin card)
     young_modulus: [2.0e9, 6.0e9]      # in-plane modulus, machine and cross direction
     yield_strain: [0.002, 0.004]       # the end of the linear part of the stress-strain curve
     density: [650, 850]
@@ -387,8 +387,8 @@ materials:
     poisson: 0.3
     source: paper
     shapes:
-      sheet: {thickness: [0.00007, 0.0002]}
-      disc: {thickness: [0.0001, 0.0002]}
+      sheet: {thickness: [0.0002, 0.0004]}   # office paper (70-120 um) creases only where a fold is pressed
+      disc: {thickness: [0.0002, 0.0004]}
     colours: [[0.95, 0.95, 0.93, 1], [0.95, 0.50, 0.12, 1], [0.20, 0.45, 0.85, 1], [0.60, 0.45, 0.30, 1], [0.95, 0.85, 0.20, 1]]
   modelling_clay:
     class: plastic

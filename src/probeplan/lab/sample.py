@@ -82,6 +82,7 @@ class Robot:
     pad_radius: float         # m
     bend_angle: float         # rad, total turning of a bend
     grasp_inset: float        # fraction of the length in from each end
+    sheet_strips: int = 14    # the chain model's strips along a sheet: the fold's crease is about one strip round
 
     @classmethod
     def from_world(cls, cfg: dict | None = None) -> "Robot":
@@ -90,11 +91,10 @@ class Robot:
         cfg = cfg or world_config()
         ee, act = cfg["end_effector"], cfg["actions"]
         return cls(float(ee["moving"]["max_force"]), float(ee["moving"]["max_torque"]), float(act["push"]["force_limit"]),
-                   float(ee["pad_radius"]), math.radians(float(act["bend"]["angle"])), float(act["grasp_inset"]))
+                   float(ee["pad_radius"]), math.radians(float(act["bend"]["angle"])), float(act["grasp_inset"]),
+                   int(cfg["simulation"]["sheet_strips"]))
 
 
-#: A fold carries one edge onto the other with a few millimetres' clearance: the crease's radius of curvature.
-FOLD_RADIUS = 0.002
 #: Spring-back number of an elastic rod: its bending stiffness against the friction of its own weight on the
 #: table, EI / (mu w L^3). Below this a bent cord stays where friction holds it (a limp string).
 MIN_SPRING_BACK = 0.3
@@ -127,7 +127,7 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
 
     Estimates, with safety factors of two to four so that no object sits near a class boundary:
     rods are cantilevers bent by the arm's force and wrist torque; sheets are plates folded about their
-    middle with a crease of ``FOLD_RADIUS``; solids are pressed by the pad (contact pressure) and, as a
+    middle round a loop of about one strip of the chain model; solids are pressed by the pad (contact pressure) and, as a
     whole, by the push's force over their mean cross-section.
     """
     F, T = robot.arm_force, robot.wrist_torque
@@ -168,7 +168,9 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
         L = s.get("length", s.get("diameter"))
         I = w * t ** 3 / 12
         M = F * L / 2 + T
-        strain_crease = t / (2 * FOLD_RADIUS)
+        # The fold lays one half over the other without pressing the crease: the sheet turns round a loop whose
+        # radius is about one strip of the lab's chain (L / 14: 1.5 cm for a 21 cm sheet), not a sharp crease.
+        strain_crease = t / (2 * L / robot.sheet_strips)
         if cls == "rigid":
             if M / (E * I) * L / 2 > 0.03:
                 return "the arm would fold it visibly"
@@ -178,7 +180,7 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
         if cls == "foldable":
             if ey > 0 and strain_crease > 0.5 * ey:
                 return "the fold would crease it"
-            if E * I / FOLD_RADIUS > 0.25 * M:
+            if E * I / (L / robot.sheet_strips) > 0.25 * M:
                 return "too stiff for the arm to fold"
             return ""
         if cls == "plastic":
