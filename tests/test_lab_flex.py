@@ -233,10 +233,17 @@ def test_flex_instability_is_reported_with_the_object_name():
         st._check(0.1)
 
 
-def test_a_flex_that_breaks_the_contact_model_fails_loudly():
+def test_a_flex_that_breaks_the_contact_model_fails_loudly(monkeypatch):
+    from probeplan.lab import ranges
+
     spec = parse_spec({"geometry": {"shape": "box", "size": [0.06, 0.05, 0.05]}, "appearance": {"rgba": [1, 1, 1, 1]},
                        "material": {"model": "flex", "young_modulus": 1e12, "damping": 0.01, "mass": 1e-7}},
                       "featherweight.yaml", "featherweight")
+    # outside the supported range, it is refused before anything is simulated ...
+    with pytest.raises(ranges.UnsupportedSpec, match="featherweight.yaml: field 'material.young_modulus'"):
+        probe_spec(spec, ProbeAction.PUSH)
+    # ... and simulated anyway, the stability checks catch it
+    monkeypatch.setattr(ranges, "check_supported", lambda spec: None)
     with pytest.raises(ProbeplanError, match="featherweight became unstable during push.*penetrated"):
         probe_spec(spec, ProbeAction.PUSH)
 

@@ -310,11 +310,16 @@ def test_instability_is_reported_with_the_object_name():
         st._check(0.1)
 
 
-def test_a_spec_that_breaks_the_contact_model_fails_loudly():
+def test_a_spec_that_breaks_the_contact_model_fails_loudly(monkeypatch):
+    from probeplan.lab import ranges
+
     spec = parse_spec({"geometry": {"shape": "cylinder", "radius": 0.03, "height": 0.05},
                        "appearance": {"rgba": [1, 1, 1, 1]},
                        "material": {"young_modulus": 1e12, "mass": 1e-7}}, "featherweight.yaml", "featherweight")
-    with pytest.raises(ProbeplanError, match="featherweight became unstable during push.*penetrated"):
+    with pytest.raises(ranges.UnsupportedSpec, match="outside the lab's supported range"):
+        probe_spec(spec, ProbeAction.PUSH)        # refused before simulating ...
+    monkeypatch.setattr(ranges, "check_supported", lambda spec: None)
+    with pytest.raises(ProbeplanError, match="featherweight became unstable during push.*penetrated"):   # ... or caught
         probe_spec(spec, ProbeAction.PUSH)
 
 

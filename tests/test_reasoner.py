@@ -238,7 +238,8 @@ def test_an_error_another_attempt_cannot_fix_is_not_retried(duplicate_scene, tmp
     assert [label for label, _ in lab.probes].count("black_1D_line") == 1
 
 
-def test_the_lab_and_the_measured_prober_report_failures_worth_retrying():
+def test_the_lab_and_the_measured_prober_report_failures_worth_retrying(monkeypatch):
+    from probeplan.lab import ranges
     from probeplan.reasoner.probing.measured import check_grasp
 
     assert issubclass(ProbeFailed, ProbeplanError)       # still one line and exit 2 on the command line
@@ -252,6 +253,8 @@ def test_the_lab_and_the_measured_prober_report_failures_worth_retrying():
     from probeplan.lab.simulator import probe_spec
     from probeplan.lab.spec import parse_spec
 
+    # the featherweight is outside the lab's supported range; simulated anyway, its instability is worth retrying
+    monkeypatch.setattr(ranges, "check_supported", lambda spec: None)
     with pytest.raises(ProbeFailed, match="became unstable"):
         probe_spec(parse_spec(spec, "featherweight.yaml", "featherweight"), ProbeAction.PUSH)
 
