@@ -280,7 +280,7 @@ app.add_typer(lab_app, name="lab")
 def lab_sample(
     n: int = typer.Option(..., "--n", metavar="N", help="How many objects (split evenly over the five property classes)."),
     seed: int = typer.Option(0, "--seed", metavar="S", help="Seed of the draw; the same seed writes the same files."),
-    out: Path = typer.Option(..., "--out", metavar="DIR", help="Directory for the spec files and truth.yaml."),
+    out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Directory for the spec files and truth.yaml."),
     force: bool = typer.Option(False, "--force", help="Replace the spec files a previous set left in DIR."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ) -> None:
