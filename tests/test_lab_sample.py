@@ -10,7 +10,6 @@ from probeplan.lab.ranges import UnsupportedSpec, check_supported
 from probeplan.lab.ranges import volume
 from probeplan.lab.sample import CLASSES, Robot, _span, behaves_as, materials_table, sample_objects, spec_of
 from probeplan.lab.spec import library_dir, load_spec_file, parse_spec
-from probeplan.model import Property
 
 
 @pytest.fixture(scope="module")

@@ -286,7 +286,6 @@ def lab_sample(
 ) -> None:
     """Draw N objects from the table of everyday materials and write their spec files and truth.yaml."""
     from ..lab.sample import sample_objects, write_set
-    from .common import dumps
 
     summary = write_set(sample_objects(n, seed), out, seed, force=force)
     result = {**summary, "out": str(out), "truth": str(out / "truth.yaml")}
