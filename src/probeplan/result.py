@@ -115,6 +115,7 @@ class RunResult:
     status: str = "completed"                 # "failed": a stage failed (exit 4); the plan fields are then empty
     failed_stage: str | None = None           # the stage that failed (a language-model stage name, or a step)
     error: str | None = None                  # its one-line error
+    execution: JSON | None = None             # with --execute: the plan carried out in the lab (run/execution.py)
     format: str = RUN_FORMAT
 
     _NESTED = {"scene": SceneInfo, "stages": StageChoices}
@@ -122,7 +123,7 @@ class RunResult:
     def to_dict(self) -> JSON:
         d: JSON = {"format": self.format}
         for f in fields(self):
-            if f.name == "format":
+            if f.name == "format" or (f.name == "execution" and self.execution is None):
                 continue
             value = getattr(self, f.name)
             if isinstance(value, ValidationSummary):

@@ -23,6 +23,7 @@ from . import lab as _lab  # noqa: E402,F401
 from . import run as _run  # noqa: E402,F401
 from . import vision as _vision  # noqa: E402,F401
 from . import calibrate as _calibrate  # noqa: E402,F401
+from . import execute as _execute  # noqa: E402,F401
 
 
 def _click_exception(name: str) -> type[BaseException]:

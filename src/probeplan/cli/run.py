@@ -1,7 +1,8 @@
 """Commands: ``probeplan run`` (the whole pipeline on one scene) and ``probeplan bench run`` (its speed).
 
 Exit codes of ``run``: 0 when the plan is valid, 1 when it is not, 2 for bad input, 4 when a stage
-failed (run.json and the report are still written; see docs/run.md).
+failed (run.json and the report are still written; see docs/run.md), 5 when ``--execute`` was asked for
+and the valid plan did not pack the bin.
 """
 
 from __future__ import annotations
@@ -48,6 +49,10 @@ def _show(d: dict) -> None:
     if d["llm_calls"]:
         print(f"language model: {d['llm_calls']} calls, {d['llm']['tokens_in']} tokens in, "
               f"{d['llm']['tokens_out']} out, cost ${d['llm'].get('cost_usd', 0):.4f}")
+    if "execution" in d and "steps" in d["execution"]:
+        from .execute import show_execution
+
+        show_execution(d["execution"])
     print(f"time: {d['timings']['total']:.1f} s")
     print(f"report: {d['files']['report_html']}")
 
@@ -76,6 +81,9 @@ def run_cmd(
     max_replans: Annotated[int, typer.Option("--max-replans", metavar="N", help="Replanning rounds at most.")] = 5,
     timeout: Annotated[float, typer.Option(
         "--timeout", metavar="S", help="Wall-clock limit for running one plan script in the sandbox.")] = 10.0,
+    execute: Annotated[bool, typer.Option(
+        "--execute", help="Carry a valid plan out in the lab and film it (exit 5 when the bin is not packed).")] = False,
+    no_video: Annotated[bool, typer.Option("--no-video", help="With --execute: do not film the execution.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print the run JSON on stdout.")] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress on stderr.")] = False,
 ) -> None:
@@ -86,13 +94,18 @@ def run_cmd(
 
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
-                         detector=detector, detector_weights=detector_weights, vit_weights=vit_weights)
+                         detector=detector, detector_weights=detector_weights, vit_weights=vit_weights,
+                         execute=execute, video=not no_video)
     result = run(options, Progress() if quiet else RichProgress(console))
     if result.status == "failed":
         _fail(result.to_dict(), as_json)
     emit(result.to_dict(), as_json, _show)
     if not result.success:
         raise typer.Exit(1)
+    if execute and not (result.execution or {}).get("success"):
+        from .execute import EXIT_EXECUTION_FAILED
+
+        raise typer.Exit(EXIT_EXECUTION_FAILED)
 
 
 #: ``probeplan run``'s exit code when a stage failed (run.json and the report are written all the same).

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model import Dimension, ProbeAction, ProbeplanError
+from ..model import Dimension, ProbeAction, ProbeplanError, Step
 from ..registry import Registry
 
 class ProbeFailed(ProbeplanError):
@@ -155,6 +155,84 @@ class ProbeRecord:
 
 
 @dataclass
+class StepOutcome:
+    """What one plan step did in the lab, as the robot saw it after each attempt."""
+
+    index: int                               # 1-based position in the plan
+    step: str                                # e.g. "place black_1D_line"
+    attempts: int                            # 1, or more when the step was retried
+    ok: bool                                 # the robot saw what the plan expects after the last attempt
+    grasp_held: bool | None = None           # pick / place: the object stayed in the grippers
+    seen: str = ""                           # what the cameras showed: "lifted", "in_bin", "above_rim", "outside_bin", …
+    position: tuple[float, float, float] | None = None   # where the object ended up (simulator, for the report)
+    note: str = ""                           # what happened, in words
+    sim_time_s: float = 0.0
+
+    def to_dict(self) -> dict:
+        return {"index": self.index, "step": self.step, "attempts": self.attempts, "ok": self.ok,
+                "grasp_held": self.grasp_held, "seen": self.seen,
+                "position": [round(v, 4) for v in self.position] if self.position is not None else None,
+                "note": self.note, "sim_time_s": round(self.sim_time_s, 3)}
+
+
+@dataclass
+class ObjectOutcome:
+    """One object after the whole plan has run and everything has settled (measured in the simulation)."""
+
+    name: str
+    in_bin: bool                             # every part inside the bin's inner volume, nothing above the rim
+    damaged: bool                            # permanently deformed beyond the tolerance
+    permanent_deformation: float             # the largest permanent change of any of its joints (rad or m)
+    position: tuple[float, float, float]     # centre after settling
+    top_height_m: float                      # its highest point above the bin floor
+    reason: str = ""                         # why it is not in the bin, or why it counts as damaged
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "in_bin": self.in_bin, "damaged": self.damaged,
+                "permanent_deformation": round(self.permanent_deformation, 5),
+                "position": [round(v, 4) for v in self.position], "top_height_m": round(self.top_height_m, 4),
+                "reason": self.reason}
+
+
+@dataclass
+class ExecutionRecord:
+    """What carrying out a plan in the lab produced: per step, per object and for the whole bin."""
+
+    steps: list[StepOutcome]
+    objects: list[ObjectOutcome]
+    bin_inner: tuple[float, float, float]    # inner x, y, z size of the bin, metres
+    fill_height_m: float                     # highest point of anything in the bin above its floor
+    volume_used_m3: float                    # the bin's inner floor area × the fill height
+    objects_volume_m3: float                 # the objects' own volume (at rest), for comparison
+    images: dict[str, np.ndarray]            # "bin_top", "bin_side": the packed bin after the last step
+    frames: list[np.ndarray]                 # the side camera over the whole execution
+    frame_interval_s: float                  # simulated seconds between frames
+    sim_time_s: float
+    wall_time_s: float
+    retries: int = 0                         # attempts beyond the first, over all steps
+    completed: bool = True                   # False when a step could not be carried out at all
+
+    @property
+    def success(self) -> bool:
+        """Every object in the bin and none damaged."""
+        return self.completed and all(o.in_bin and not o.damaged for o in self.objects)
+
+    def to_dict(self) -> dict:
+        inner = self.bin_inner
+        return {
+            "success": self.success, "completed": self.completed,
+            "in_bin": sum(o.in_bin for o in self.objects), "left_out": sum(not o.in_bin for o in self.objects),
+            "damaged": sum(o.damaged for o in self.objects), "objects_total": len(self.objects),
+            "fill_height_m": round(self.fill_height_m, 4), "volume_used_m3": round(self.volume_used_m3, 7),
+            "volume_used_fraction": round(self.volume_used_m3 / (inner[0] * inner[1] * inner[2]), 4),
+            "objects_volume_m3": round(self.objects_volume_m3, 7),
+            "bin_inner_m": [round(v, 4) for v in inner], "retries": self.retries,
+            "sim_time_s": round(self.sim_time_s, 3), "wall_time_s": round(self.wall_time_s, 3),
+            "steps": [s.to_dict() for s in self.steps], "objects": [o.to_dict() for o in self.objects],
+        }
+
+
+@dataclass
 class LabScene:
     """What to lay on the table: object spec names or paths, and the instruction."""
 
@@ -187,6 +265,17 @@ class Lab(abc.ABC):
         Each call is a new attempt (a simulator draws it afresh); a probe that failed this time raises
         :class:`ProbeFailed`.
         """
+
+    def execute(self, steps: list[Step], targets: dict[str, ProbeTarget], *, frames: bool = True,
+                max_retries: int = 2) -> ExecutionRecord:
+        """Carry out a plan's steps (pick, bend, fold, place, push) on the scene's objects and pack the bin.
+
+        ``targets`` says where perception found each object the steps name (its name → where to act).
+        After every step the robot looks with its cameras and retries a step whose result is not what the
+        plan expects, up to ``max_retries`` more times. ``frames`` asks for a side-camera film of it all.
+        A lab that cannot execute plans (the default) says so.
+        """
+        raise ProbeplanError(f"the {self.name} lab cannot execute plans")
 
     def close(self) -> None:
         """Release resources (renderers, connections)."""

@@ -60,6 +60,15 @@ class ModelRenderer:
         mujoco.mjr_readPixels(img, None, self._rect, self._ctx)
         return np.ascontiguousarray(img[::-1])
 
+    def render_depth(self, data: mujoco.MjData, camera: str, hidden_groups: tuple[int, ...] = ()) -> np.ndarray:
+        """Distance along the camera's axis to the nearest surface per pixel (metres), as a depth camera measures."""
+        self.render(data, camera, hidden_groups)
+        depth = np.empty((self.height, self.width), np.float32)
+        mujoco.mjr_readPixels(None, depth, self._rect, self._ctx)
+        m = self.model
+        near, far = m.vis.map.znear * m.stat.extent, m.vis.map.zfar * m.stat.extent
+        return np.ascontiguousarray((near / (1.0 - depth.astype(np.float64) * (1.0 - near / far)))[::-1])
+
     def close(self) -> None:
         if self._ctx is not None:
             _gl(self.width, self.height)

@@ -130,6 +130,34 @@ class MujocoLab(Lab):
         return run_probe(self.specs[index], target, ProbeAction(action), self.cfg,
                          seed=self.seed * 1000 + self._probes, label=target.label or self.specs[index].name)
 
+    # ------------------------------------------------------------------ executing a plan
+
+    #: Test hook: object name → how many of its next grasps slip (let go while lifting). Set it, or the
+    #: environment variable ``PROBEPLAN_LAB_SLIP`` (``name[:count],…``), to see a slipped grasp retried.
+    slips: dict[str, int] | None = None
+
+    def execute(self, steps, targets, *, frames: bool = True, max_retries: int | None = None):
+        import os
+
+        from .execution import Executor, ObjectState, parse_slips
+
+        self._require_scene()
+        states = {}
+        taken: dict[int, str] = {}
+        for name, t in targets.items():
+            index = self.object_at(t.position)
+            if index in taken:
+                raise ProbeplanError(f"{name} and {taken[index]} were found at the same object on the table")
+            taken[index] = name
+            states[name] = ObjectState(name, index, t)
+        slips = dict(self.slips) if self.slips is not None else parse_slips(os.environ.get("PROBEPLAN_LAB_SLIP", ""))
+        retries = int(self.cfg["execution"]["max_retries"] if max_retries is None else max_retries)
+        ex = Executor(self.cfg, self.specs, self.laid, self.seed, slips, frames=frames)
+        try:
+            return ex.run(list(steps), states, retries)
+        finally:
+            ex.close()
+
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()

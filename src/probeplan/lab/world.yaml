@@ -13,9 +13,12 @@ table:
   rgba: [0.58, 0.16, 0.58, 1.0]
   friction: 0.9
 
-bin:                            # open box the objects are packed into; part of the empty-table background
+# The open box the objects are packed into; part of the empty-table background. Its inside is
+# 0.290 x 0.154 m with 0.130 m walls: the paper's rods of 0.25 m and its 0.21 x 0.15 m paper fit as they
+# are, the 0.30 m cable only bent, the 0.25 x 0.18 m cloth and the 0.16 m film disc only folded.
+bin:
   center: [0.33, 0.25]          # x, y on the table
-  size: [0.26, 0.22, 0.12]      # outer x, y, z
+  size: [0.306, 0.170, 0.138]   # outer x, y, z (inner: minus two walls across, one floor up)
   wall: 0.008
   rgba: [0.25, 0.32, 0.38, 1.0]
 
@@ -96,3 +99,34 @@ simulation:
   max_speed: 6.0                          # m/s of any object body
   max_penetration: 0.006                  # m into the table or another geom
   max_escape: 0.5                         # m an object may travel from the station centre
+
+# Carrying out a plan (lab/execution.py): mocap grippers with welded grasps, a force-limited pad.
+execution:
+  bin_camera: {height: 2.2, fovy: 10.5, image: [320, 240]}   # RGB-D camera straight above the bin
+  bin_side_camera: {offset: [0.0, -0.34, 0.42]}                        # oblique close-up of the bin
+  video: {width: 320, height: 240, interval: 0.1}                      # side camera, one frame per 0.1 s simulated
+  speed: 0.7                   # m/s: grippers' top speed between poses
+  min_move: 0.2                # s: the shortest motion
+  approach_height: 0.04        # m above a grasp point before going down to it
+  carry_clearance: 0.035       # m: a held object's bottom stays this far above the rim while carried
+  release_clearance: 0.006     # m above the surface below when the grippers open
+  contact_stop: 1.0            # N: lowering stops once the held object's contacts carry this much
+  lift: 0.04                   # m: lifted this far first, then the slip check looks at the table
+  grasp_inset: 0.08            # fraction of a 1D / 2D object's length in from each end where it is held
+  grasp_reach: 0.05            # m: a gripper closes on the object's piece nearest its fingers within this
+  settle: 0.3                  # s after each release
+  initial_settle: 0.3
+  final_settle: 1.0
+  bend_angle: 172.0            # degrees the rod turns from end to end
+  fold: {angle: 176.0, clearance: 0.004}
+  push: {force_limit: 22.0, speed: 0.06, depth_fraction: 0.6, hold: 0.3}
+  max_retries: 2               # attempts after the first for a step whose result the cameras find wrong
+  heightmap_cell: 0.004        # m
+  sleep_tolerance: 0.002       # m/s: objects slower than this may sleep (MuJoCo skips them) until touched
+  placement_step: 0.005        # m between candidate positions in the bin
+  placement_margin: 0.008      # m kept between a placed footprint and the walls
+  flat_bed: 0.008              # m: the most a sheet's bed may vary under it
+  support: 0.5                 # fraction of a solid's footprint that must rest at its resting level
+  in_bin_tolerance: 0.002      # m: how far past a wall or above the rim still counts as in the bin
+  rim_tolerance: 0.004         # m: the cameras report "above the rim" past this
+  damage: {hinge: 0.1, slide: 0.0004}   # rad, m: permanent change of one joint that counts as damage

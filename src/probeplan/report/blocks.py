@@ -119,12 +119,13 @@ class ImagePolicy:
             return None
         try:
             with open(real, "rb") as f:
-                head = f.read(len(PNG_SIGNATURE))
+                head = f.read(12)
         except OSError as e:
             self._refuse(f"{path}: cannot be read ({e.strerror or e})")
             return None
-        if head != PNG_SIGNATURE:
-            self._refuse(f"{path}: not a PNG file")
+        # PNG images, and the animated WebP film of an execution
+        if head[:len(PNG_SIGNATURE)] != PNG_SIGNATURE and not (head[:4] == b"RIFF" and head[8:12] == b"WEBP"):
+            self._refuse(f"{path}: not a PNG (or WebP) file")
             return None
         return real
 
@@ -134,6 +135,12 @@ class ImagePolicy:
 
 
 _DEFAULT_POLICY = ImagePolicy()
+
+
+def _is_webp(path: Path) -> bool:
+    with open(path, "rb") as f:
+        head = f.read(12)
+    return head[:4] == b"RIFF" and head[8:12] == b"WEBP"
 
 
 # ---------------------------------------------------------------------------------------------- Markdown
@@ -234,7 +241,8 @@ def _data_url(path: str, policy: ImagePolicy) -> str | None:
     real = policy.check(path)
     if real is None:
         return None
-    return "data:image/png;base64," + base64.b64encode(real.read_bytes()).decode("ascii")
+    mime = "image/webp" if _is_webp(real) else "image/png"
+    return f"data:{mime};base64," + base64.b64encode(real.read_bytes()).decode("ascii")
 
 
 def _html_blocks(blocks: Sequence[Block], policy: ImagePolicy = _DEFAULT_POLICY) -> list[str]:

@@ -37,7 +37,8 @@ _TIMING_WORDS = {
     "name": "naming", "kb": "knowledge base look-ups and writes", "probe": "robot actions (probing)",
     "decide": "deciding properties from the probes", "save": "saving probe images and sensing",
     "domain": "domain", "instance": "instance (initial state and goal)", "plan": "planning",
-    "validate": "validating in the sandbox", "report": "writing the report", "total": "total",
+    "validate": "validating in the sandbox", "execute": "executing the plan in the lab",
+    "report": "writing the report", "total": "total",
 }
 
 
@@ -125,7 +126,14 @@ def _summary(run: RunResult) -> list[Block]:
             ["language model", st.llm, "none called: every stage ran offline" if st.llm == "offline"
              else "one model for every model stage"],
             ["knowledge base", run.kb, "where learned properties are kept, with their evidence, for later runs"]]
-    blocks += [Nav(_SECTIONS), Table(["stage", "choice", "what it means"], rows)]
+    ex = run.execution
+    if ex and "steps" in ex:
+        blocks.append(Para(f"Executed in the lab: {ex['in_bin']} of {ex['objects_total']} objects in the bin, "
+                           f"{ex['damaged']} damaged — " + ("the bin was packed." if ex["success"] else
+                                                            "the execution did not succeed."),
+                           "ok" if ex["success"] else "bad"))
+    nav = _SECTIONS + ([("execution", "Execution in the lab")] if ex else [])
+    blocks += [Nav(nav), Table(["stage", "choice", "what it means"], rows)]
     if run.warnings:
         blocks += [Heading(3, "Warnings"), Bullets(run.warnings)]
     return blocks
@@ -371,6 +379,42 @@ def _validation(run: RunResult) -> list[Block]:
     return blocks
 
 
+def _execution(run: RunResult) -> list[Block]:
+    """The plan carried out in the lab: the film, the packed bin, every step and every object's outcome."""
+    ex = run.execution
+    if not ex:
+        return []
+    blocks: list[Block] = [Heading(2, "Execution in the lab", "execution")]
+    if "steps" not in ex:
+        return blocks + [Para(ex.get("skipped", "The plan was not executed."), "note")]
+    inner = ex["bin_inner_m"]
+    blocks.append(Para(
+        f"The robot carried the plan out on the objects with their true materials, in a bin of "
+        f"{inner[0] * 100:.1f} × {inner[1] * 100:.1f} cm, {inner[2] * 100:.1f} cm deep. "
+        + ("Every object ended in the bin and none was damaged." if ex["success"] else
+           f"{ex['left_out']} object(s) not in the bin, {ex['damaged']} damaged.")
+        + f" Fill height {ex['fill_height_m'] * 100:.1f} cm; {ex['retries']} step(s) retried.",
+        "ok" if ex["success"] else "bad"))
+    files = ex.get("files", {})
+    figs = [Figure(files[k], c) for k, c in (("video", "the whole execution, side camera"),
+                                             ("bin_top", "the packed bin from above"),
+                                             ("bin_side", "the packed bin from the side")) if k in files]
+    if figs:
+        blocks.append(Figures(figs))
+    rows = [[str(s["index"]), f"`{s['step']}`", str(s["attempts"]), _fmt(s["grasp_held"]), s["seen"] or "—",
+             s["note"]] for s in ex["steps"]]
+    blocks += [Para("Every step as the cameras saw it afterwards (a step whose result was not what the plan expects "
+                    "was tried again):"),
+               Table(["#", "step", "attempts", "grasp held", "seen", "what happened"], rows,
+                     ["" if s["ok"] else "bad" for s in ex["steps"]])]
+    rows = [[o["name"], _fmt(o["in_bin"]), _fmt(o["damaged"]), f"{o['permanent_deformation']:.3g}",
+             f"{o['top_height_m'] * 100:.1f}", o["reason"] or "—"] for o in ex["objects"]]
+    blocks += [Para("Each object after everything settled, measured in the simulation:"),
+               Table(["object", "in the bin", "damaged", "permanent deformation", "top above floor (cm)", "why"], rows,
+                     ["ok" if o["in_bin"] and not o["damaged"] else "bad" for o in ex["objects"]])]
+    return blocks
+
+
 def _costs(run: RunResult) -> list[Block]:
     t = run.timings
     total = t.get("total") or sum(t.values()) or 1.0
@@ -470,6 +514,6 @@ def build(run: RunResult) -> tuple[str, list[Block]]:
         blocks = _failure(run) + _transcript(run)
         return (blocks[0].text if isinstance(blocks[0], Heading) else "probeplan run"), blocks
     blocks = _summary(run) + _scene(run) + _properties(run) + _probes(run) + _domain(run) + _plan(run) \
-        + _validation(run) + _costs(run) + _transcript(run)
+        + _validation(run) + _execution(run) + _costs(run) + _transcript(run)
     title = blocks[0].text if isinstance(blocks[0], Heading) else "probeplan run"
     return title, blocks

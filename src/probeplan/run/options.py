@@ -37,6 +37,8 @@ class RunOptions:
     detector: str = "classical"          # perception's detector: classical segmentation, or grounding-dino
     detector_weights: Path | None = None # local Grounding DINO weights ($PROBEPLAN_GDINO when None)
     vit_weights: Path | None = None      # local ViT weights for --probing image+name ($PROBEPLAN_VIT when None)
+    execute: bool = False                # carry a valid plan out in the lab (run/execution.py)
+    video: bool = True                   # ... and film it
 
     def model_stages(self) -> list[str]:
         """The stage flags that ask for a language model, as the user would type them."""

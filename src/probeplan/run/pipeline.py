@@ -134,6 +134,8 @@ def run(options: RunOptions, progress: Progress | None = None,
                          timings)
     if chat is None and options.llm.strip() != "offline":
         result.warnings.append(f"--llm {options.llm} was given, but every stage ran offline")
+    if options.execute and failure is None:
+        _execute(options, scene, reasoning, outcome, result, out, progress, lab_factory, timings)
     if chat is not None:
         result.warnings += [w for w in chat.warnings if w not in result.warnings]
         result.files["llm_transcript"] = str(chat.transcript.path)
@@ -164,6 +166,27 @@ def run(options: RunOptions, progress: Progress | None = None,
     except OSError as e:
         raise ProbeplanError(f"cannot write {out / 'run.json'}: {e.strerror or e}") from None
     return result
+
+
+def _execute(options: RunOptions, scene: LabScene, reasoning: Reasoning, outcome: PlanningOutcome, result: RunResult,
+             out: Path, progress: Progress, lab_factory, timings: dict) -> None:
+    """``--execute``: carry a valid plan out in the lab; the run JSON gains its ``execution`` section."""
+    from ..lab import labs
+    from ..model import Step
+    from .execution import execute
+
+    if not outcome.loop.success:
+        result.execution = {"success": False, "skipped": "the plan is not valid, so it was not executed"}
+        return
+    steps = [Step.parse(s) for s in outcome.final.result.steps]
+    targets = {o.name: o.detection.probe_target() for o in reasoning.objects}
+    t = time.perf_counter()
+    with progress.stage(f"executing the plan in the lab ({len(steps)} steps)"):
+        section = execute(lab_factory or (lambda: labs.create(options.lab)), scene, options.seed, steps, targets, out,
+                          frames=options.video)
+    timings["execute"] = time.perf_counter() - t
+    result.execution = section
+    result.files.update({f"execution_{k}": v for k, v in section["files"].items()})
 
 
 def _failed(options: RunOptions, scene: LabScene, scene_source: str, kb_path: str, reasoning: Reasoning | None,
