@@ -101,7 +101,7 @@ def run_case(case: Case) -> dict:
     """One execution (in a worker process): lay the instance out, perceive, execute, measure."""
     from ..lab import labs
     from ..lab.simulator import instance_scene
-    from ..run.execution import perceive_targets
+    from ..reasoner.perception import perceive
 
     t0 = time.perf_counter()
     steps = [Step.parse(s) for s in case.steps]
@@ -109,7 +109,8 @@ def run_case(case: Case) -> dict:
     lab = labs.create("mujoco")
     try:
         lab.setup(instance_scene(case.instance), seed=case.seed)
-        targets = perceive_targets(lab)
+        perception = perceive(lab.capture(), lab.capture_background())
+        targets = {o.name: o.probe_target() for o in perception.objects}
         missing = sorted({s.obj for s in steps} - set(targets))
         if missing:
             return {**row, "error": f"perception did not find {', '.join(missing)}", "wall_s": time.perf_counter() - t0}

@@ -64,7 +64,7 @@ def execute_cmd(
     from ..lab import labs
     from ..model import ProbeplanError
     from ..run.execution import execute, perceive_targets, read_run, run_targets, scene_of_run, steps_from_lines
-    from .common import dumps, emit
+    from .common import emit
 
     if run_dir is not None and (scene is not None or instance is not None or plan is not None):
         raise ProbeplanError("give RUN_DIR, or --scene FILE / --instance N with --plan PLAN.py, not both")

@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -113,7 +113,6 @@ class Executor:
         import mujoco
 
         from .render import ModelRenderer
-        from .simulator import compile_model
 
         self.cfg, self.specs, self.seed = cfg, specs, seed
         self.ex = cfg["execution"]
@@ -177,7 +176,10 @@ class Executor:
         # objects at rest sleep (MuJoCo skips them) until something touches them
         xml = xml.replace('cone="elliptic"/>', f'cone="elliptic" sleep_tolerance="{float(self.ex["sleep_tolerance"]):g}">'
                                                '<flag sleep="enable"/></option>', 1)
-        self.model = compile_model(xml, "execution scene")
+        try:
+            self.model = mujoco.MjModel.from_xml_string(xml)
+        except ValueError as e:
+            raise ProbeplanError(f"cannot build the execution scene: {str(e).splitlines()[0]}") from None
         self.data = mujoco.MjData(self.model)
         m = self.model
         self._id = lambda kind, name: mujoco.mj_name2id(m, kind, name)
@@ -859,7 +861,7 @@ class Executor:
                     o.pending_shape = step.action.value
                     deferred[o.name] = len(outcomes)
                     outcomes.append(StepOutcome(k + 1, label, 0, True, seen="deferred",
-                                                note=f"carried out just before the object's pick (the grippers are needed first)"))
+                                                note="carried out just before the object's pick (the grippers are needed first)"))
                 continue
             if step.action is Primitive.PICK:
                 if o.pending_shape:
