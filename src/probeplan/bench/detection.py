@@ -117,8 +117,9 @@ class DetectionBenchmark(Benchmark):
         """Success rate per input variant, the paper's four beside ours (Fig. 7b's layout)."""
         pp = paper("detection")
         ours = {PAPER_NAMES.get(m, m): r["success"] for m, r in summary.method_metrics().items()}
+        trials = {PAPER_NAMES.get(m, m): r["trials"] for m, r in summary.method_metrics().items()}
         groups = list(dict.fromkeys(list(pp) + list(ours)))
         return [grouped_bars(out_dir / "table1b_detection.png", "Object detection: success rate", groups,
                              {"ours": [ours.get(g) for g in groups]},
                              paper_series={"published": [pp.get(g, {}).get("success") for g in groups]},
-                             ylabel="% of trials")]
+                             ylabel="% of trials", counts={"ours": [trials.get(g) for g in groups]})]

@@ -153,7 +153,8 @@ class NamingBenchmark(Benchmark):
         for m, met in summary.method_metrics().items():
             objs = sorted(set(met["by_object"]) | set(pp), key=index_order)
             ours = {f"{m}: {k}": [met["by_object"].get(i, {}).get(k) for i in objs] for k in ("dim", "shape", "total")}
+            names = [met["by_object"].get(i, {}).get("n") for i in objs]
             files.append(grouped_bars(out_dir / f"table1a_naming_{m}.png", f"Object naming ({m})", objs, ours,
                                       paper_series={"total": [pp.get(i, {}).get("total") for i in objs]},
-                                      xlabel="object"))
+                                      xlabel="object", counts={k: names for k in ours}))
         return files

@@ -141,9 +141,12 @@ class PlanningBenchmark(Benchmark):
 
     def plot(self, summary: Summary, records: list[dict], out_dir: Path) -> list[Path]:
         pp = paper("planning")
-        series = {}
+        series, counts = {}, {}
         for m, rates in summary.method_metrics().items():
             series[f"{m}: Case I kept"] = rates["case_i"]
             series[f"{m}: success"] = rates["overall"]
+            for key in (f"{m}: Case I kept", f"{m}: success"):
+                counts[key] = [rates["trials"]] * len(REPLANS)
         return [curves(out_dir / "fig9a_replanning.png", "Task planning: success after r replans",
-                       REPLANS, series, paper_series={"Case I kept": pp["case_i"], "success": pp["overall"]})]
+                       REPLANS, series, paper_series={"Case I kept": pp["case_i"], "success": pp["overall"]},
+                       counts=counts)]

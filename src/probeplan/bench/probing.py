@@ -254,19 +254,22 @@ class ProbingBenchmark(Benchmark):
         files.append(grouped_bars(
             out_dir / "fig7c_probing_overall.png", "Property probing, objects 1–14", allm,
             {"ours": [overall.get(m, {}).get("accuracy") for m in allm]},
-            paper_series={"published": [pp["overall"].get(m) for m in allm]}, ylabel="accuracy (%)"))
+            paper_series={"published": [pp["overall"].get(m) for m in allm]}, ylabel="accuracy (%)",
+            counts={"ours": [overall.get(m, {}).get("trials") for m in allm]}))
         main = [c for c in summary.metrics["by_object"] if c.isdigit()]
         if main:
             files.append(grouped_bars(
                 out_dir / "table1c_probing_by_object.png", "Property probing per object", main,
                 {m: [summary.metrics["by_object"][c].get(m) for c in main] for m in methods},
                 paper_series={m: [pp["objects"].get(c, {}).get(m) for c in main] for m in pp["methods"]},
-                ylabel="accuracy (%)", xlabel="object"))
+                ylabel="accuracy (%)", xlabel="object",
+                counts={m: [self._accuracy(records, m, {c})[1] for c in main] for m in methods}))
         look = [c for c in LOOKALIKE_CASES if c in summary.metrics["by_object"]]
         ms = [m for m in methods if m in LOOKALIKE_METHODS]
         if look and ms:
             files.append(grouped_bars(
                 out_dir / "fig8b_lookalikes.png", "Look-alike objects", look,
                 {m: [summary.metrics["by_object"][c].get(m) for c in look] for m in ms},
-                ylabel="accuracy (%)", xlabel="object"))
+                ylabel="accuracy (%)", xlabel="object",
+                counts={m: [self._accuracy(records, m, {c})[1] for c in look] for m in ms}))
         return files
