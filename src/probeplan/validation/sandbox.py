@@ -220,6 +220,9 @@ def os_sandbox() -> tuple[str | None, str]:
 
 def _stopped_by(returncode: int, limits: Limits) -> tuple[str, bool]:
     """Why a child without a verdict ended, and whether that counts as a timeout."""
+    if returncode > 128 and returncode - 128 in (signal.SIGXCPU, signal.SIGKILL):
+        # bubblewrap reports a child killed by a signal as its own exit code 128 + the signal
+        returncode = -(returncode - 128)
     if returncode < 0:
         sig = -returncode
         if sig == signal.SIGXCPU:
