@@ -117,7 +117,9 @@ def test_bench_prints_the_report_path_once(capsys, tmp_path):
 
 def test_shell_completion_script_and_completions():
     exe = Path(sys.executable).parent / "probeplan"
-    script = subprocess.run([str(exe), "--show-completion", "bash"], capture_output=True, text=True, timeout=60)
+    # the script for a named shell, whatever shell runs the tests (--show-completion detects the parent's)
+    script = subprocess.run([str(exe)], capture_output=True, text=True, timeout=60,
+                            env={"_PROBEPLAN_COMPLETE": "source_bash", "PATH": "/usr/bin:/bin"})
     assert script.returncode == 0 and "_PROBEPLAN_COMPLETE=complete_bash" in script.stdout
     env = {"_PROBEPLAN_COMPLETE": "complete_bash", "COMP_WORDS": "probeplan bench pro", "COMP_CWORD": "2",
            "PATH": "/usr/bin:/bin"}
