@@ -63,7 +63,8 @@ def execute_cmd(
     from ..fileio import write_atomically
     from ..lab import labs
     from ..model import ProbeplanError
-    from ..run.execution import execute, perceive_targets, read_run, run_targets, scene_of_run, steps_from_lines
+    from ..reasoner.perception import perceive_targets
+    from ..run.execution import execute, read_run, run_targets, scene_of_run, steps_from_lines
     from .common import emit
 
     if run_dir is not None and (scene is not None or instance is not None or plan is not None):

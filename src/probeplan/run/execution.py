@@ -21,7 +21,6 @@ from ..fileio import write_atomically
 from ..images import save_png
 from ..lab.base import ExecutionRecord, Lab, LabScene, ProbeTarget
 from ..model import Dimension, Primitive, ProbeplanError, Step
-from ..reasoner.perception import perceive_targets  # noqa: F401  (re-exported for the execute command)
 
 #: The film's frame rate on playback; the lab records one frame per ``execution.video.interval`` simulated.
 PLAYBACK_FPS = 10
