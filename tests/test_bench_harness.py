@@ -255,3 +255,20 @@ def test_bench_all_skips_benchmarks_none_of_whose_methods_were_asked_for(tmp_pat
     assert arith.ran == 3 and not planning.trials
     assert "none of the methods asked for" in planning.skipped_reason
     assert "Not run: none of the methods asked for" in (tmp_path / "report.md").read_text()
+
+
+def test_without_matplotlib_the_tables_are_written_and_the_missing_figures_are_named(tmp_path, monkeypatch):
+    import probeplan.bench.outputs as outputs
+
+    plotted = []
+    monkeypatch.setattr(ArithBenchmark, "plot", lambda self, summary, ok, d: plotted.append(d) or [], raising=False)
+    monkeypatch.setattr(outputs, "_can_plot", lambda: False)
+    res = _sweep(tmp_path)
+    assert plotted == [] and res.notes and "matplotlib" in res.notes[0]
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["notes"] == res.notes
+    assert "matplotlib is not installed" in (tmp_path / "report.md").read_text()
+    assert (tmp_path / "arith" / "trials.csv").is_file()
+    monkeypatch.setattr(outputs, "_can_plot", lambda: True)
+    again = _sweep(tmp_path / "with")
+    assert not again.notes and len(plotted) == 1

@@ -156,59 +156,39 @@ def save_sensing_plot(record: ProbeRecord, path: Path, title: str = "") -> Path:
     lowest point the pad was told to reach; for a bend or fold, how far the moving gripper is from where the
     deforming motion started, with the length of the commanded motion.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
 
+    from .chart import Level, Line, Panel, draw_chart
+
     sensing = record.sensing
-    t = np.asarray(sensing.time)
+    t = np.asarray(sensing.time, float)
     if len(t) == 0:
         raise ProbeplanError(f"cannot write {path}: the probe's sensing series is empty")
-    fig, (ax_f, ax_t) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 4.2), dpi=100)
     phases = list(sensing.phase)
     start = 0
     spans = []
     for i in range(1, len(phases) + 1):
         if i == len(phases) or phases[i] != phases[start]:
-            spans.append((phases[start], t[start], t[i - 1]))
+            spans.append((phases[start], float(t[start]), float(t[i - 1]), PHASE_COLOURS.get(phases[start], "#f2f2f2")))
             start = i
-    for ax in (ax_f, ax_t):
-        for name, a, b in spans:
-            ax.axvspan(a, b, color=PHASE_COLOURS.get(name, "#f2f2f2"), lw=0)
-        ax.grid(True, alpha=0.3)
-    for name, a, b in spans:
-        if name in ("approach", "deform", "hold", "recover", "release"):
-            ax_f.text((a + b) / 2, 1.02, name, transform=ax_f.get_xaxis_transform(), ha="center", va="bottom",
-                      fontsize=8)
-    ax_f.plot(t, sensing.force, color="#b03a2e", lw=1.4)
-    ax_f.set_ylabel("force (N)")
+    force = Panel("force (N)", [Line(np.asarray(sensing.force, float), "#b03a2e")])
     commanded = (float(sensing.extra["commanded_travel"][0]) * 1000
                  if len(sensing.extra.get("commanded_travel", ())) else None)
     if record.action is ProbeAction.PUSH:
-        height = (sensing.ee_position[:, 2] - record.table_height) * 1000
-        ax_t.plot(t, height, color="#1f618d", lw=1.4, label="pad above the table")
+        height = (np.asarray(sensing.ee_position)[:, 2] - record.table_height) * 1000
         top = record.target.height * 1000
-        ax_t.axhline(top, color="#7d6608", ls=":", lw=1.0, label="measured top of the object")
+        levels = [Level(top, "#7d6608", "measured top of the object", dash=2)]
         if commanded is not None:
-            ax_t.axhline(top - commanded, color="#1f618d", ls="--", lw=0.9, label="commanded lowest point")
-        ax_t.set_ylim(bottom=0, top=max(top * 1.6, float(np.percentile(height, 60)) * 1.1))
-        ax_t.set_ylabel("height (mm)")
+            levels.append(Level(top - commanded, "#1f618d", "commanded lowest point"))
+        lower = Panel("height (mm)", [Line(height, "#1f618d", "pad above the table")], levels,
+                      ylim=(0.0, max(top * 1.6, float(np.percentile(height, 60)) * 1.1)), legend=True)
     else:
-        ax_t.plot(t, travel(sensing) * 1000, color="#1f618d", lw=1.4, label="gripper's distance from its start")
-        if commanded is not None:
-            ax_t.axhline(commanded, color="#1f618d", ls="--", lw=0.9, label="commanded")
-        ax_t.set_ylabel("travel (mm)")
-    ax_t.set_xlabel("time (s)")
-    ax_t.legend(loc="upper right", fontsize=7, frameon=True, framealpha=0.85)
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    try:
-        return _replace_with(Path(path), lambda tmp: fig.savefig(tmp, format="png"))
-    finally:
-        plt.close(fig)
+        levels = [Level(commanded, "#1f618d", "commanded")] if commanded is not None else []
+        lower = Panel("travel (mm)", [Line(travel(sensing) * 1000, "#1f618d", "gripper's distance from its start")],
+                      levels, legend=True)
+    chart = draw_chart(t, [force, lower], spans=spans, title=title,
+                       span_labels=("approach", "deform", "hold", "recover", "release"))
+    return _replace_with(Path(path), lambda tmp: chart.save(tmp, format="PNG"))
 
 
 def save_probe_media(record: ProbeRecord, directory: Path, title: str = "") -> dict[str, Path]:

@@ -38,11 +38,21 @@ def write_trials_csv(path: Path, run: "BenchmarkRun") -> Path:
     return path
 
 
+def _can_plot() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("matplotlib") is not None
+
+
 def write_outputs(result: "SweepResult") -> list[Path]:
     from .report import render_report
 
     files: list[Path] = []
     out = result.out_dir
+    figures = _can_plot()
+    if not figures:
+        result.notes.append("figures left out: matplotlib is not installed (pip install 'probeplan[bench]'; "
+                            "make test and make bench install it); every table is written")
     for run in result.runs:
         if not run.trials:
             continue
@@ -55,7 +65,7 @@ def write_outputs(result: "SweepResult") -> list[Path]:
         write_atomically(d / "summary.json", json.dumps(run.summary.to_dict(), indent=2, default=str) + "\n")
         files.append(d / "summary.json")
         ok = [r for r in run.records if r.get("status") == "ok"]
-        if ok:
+        if ok and figures:
             from .plots import use_agg
 
             use_agg()

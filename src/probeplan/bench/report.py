@@ -67,6 +67,7 @@ def render_report(result: "SweepResult") -> str:
         "",
         provenance(result),
     ]
+    parts += [f"Note: {n}.\n" for n in result.notes]
     for run in result.runs:
         b = run.benchmark
         parts.append(f"## {b.title} ({b.paper_ref})\n")

@@ -38,6 +38,8 @@ class SweepResult:
     command: str
     wall_s: float
     files: list[Path] = field(default_factory=list)
+    #: What the outputs left out and why (e.g. the figures, without matplotlib), shown by the CLI and the report.
+    notes: list[str] = field(default_factory=list)
 
     @property
     def failed(self) -> int:
@@ -58,4 +60,5 @@ class SweepResult:
                     **(r.summary.to_dict() if r.summary else {}),
                 } for r in self.runs},
             "files": [str(p) for p in self.files],
+            "notes": list(self.notes),
         }

@@ -113,6 +113,8 @@ def _run(names: list[str], *, trials: int, instances: str | None, methods: str |
                        skip_unavailable=skip_unavailable)
     summary = result.to_dict()
     emit(summary, as_json, _show)
+    for note in result.notes:
+        console.print(f"probeplan: warning: {note}", markup=False, highlight=False)
     if result.failed:
         console.print(f"probeplan: {result.failed} trial(s) failed; each is listed with its error in "
                       f"{out / 'report.md'}. The same command with the same --out runs only those again once their "

@@ -23,7 +23,8 @@ def placeholder(option: Any, ctx: Any) -> str | None:
     if option.metavar is not None:
         return option.metavar
     try:
-        text = _type_placeholder(option.type_descriptor)
+        descriptor = getattr(option, "type_descriptor", None)
+        text = _type_placeholder(descriptor) if descriptor is not None else _click_type_placeholder(option.type)
     except Exception:                            # another typer's internals: fall back on a plain word
         text = "VALUE"
     return text + ("..." if option.nargs != 1 else "")
@@ -42,11 +43,56 @@ def _type_placeholder(descriptor: Any) -> str:
     return text
 
 
+def _click_type_placeholder(ptype: Any) -> str:
+    """The placeholder of a click parameter type (typer before 0.29 describes options by these)."""
+    choices = getattr(ptype, "choices", None)
+    if choices is not None:
+        return "|".join(str(c) for c in choices)
+    if hasattr(ptype, "dir_okay") and hasattr(ptype, "file_okay"):
+        return "DIR" if not ptype.file_okay else "FILE" if not ptype.dir_okay else "PATH"
+    name = str(getattr(ptype, "name", "")).lower()
+    if name.startswith("int"):                  # "integer", "int range"
+        return "N"
+    if name.startswith("float"):
+        return "X"
+    return PLACEHOLDERS.get(name, "TEXT" if name in ("text", "string") else "VALUE")
+
+
+def _install_before_029(core: Any) -> None:
+    """typer before 0.29 shows an option's ``make_metavar()`` and an argument's type metavar: route both here."""
+    from typer._click import types
+
+    def make_metavar(self: Any, ctx: Any, **_: Any) -> str:
+        return placeholder(self, ctx) or ""
+
+    core.TyperOption.make_metavar = make_metavar
+    core.TyperOption.display_type_rich = placeholder
+    core.TyperArgument.display_type_rich = lambda self, ctx: None
+
+    def quiet_for_arguments(method: Any) -> Any:
+        def get_metavar(self: Any, param: Any, ctx: Any = None, **kw: Any) -> Any:
+            if isinstance(param, core.TyperArgument):
+                return ""
+            return method(self, param, ctx=ctx, **kw)
+        return get_metavar
+
+    pending = [types.ParamType]
+    while pending:
+        cls = pending.pop()
+        pending.extend(cls.__subclasses__())
+        if "get_metavar" in cls.__dict__:
+            cls.get_metavar = quiet_for_arguments(cls.__dict__["get_metavar"])
+
+
 def install() -> None:
     """Make typer's help use :func:`placeholder` for every option (called once, when the CLI is imported)."""
     from typer import core
 
     if getattr(core.TyperOption, "_probeplan_placeholder", False):
+        return
+    if not hasattr(core.TyperOption, "display_type_rich"):
+        _install_before_029(core)
+        core.TyperOption._probeplan_placeholder = True                   # type: ignore[attr-defined]
         return
     core.TyperOption.display_type_rich = placeholder                     # type: ignore[method-assign]
     # An argument's own column already shows its name (NAME, SCRIPT.py): no type after it.

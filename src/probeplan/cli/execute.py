@@ -162,7 +162,7 @@ def bench_execution_cmd(
 def bench_execute_run_cmd(
     out: OutOpt,
     instance: Annotated[int, typer.Option("--instance", metavar="N", min=1, max=38, help="Paper instance to run.")] = 15,
-    repeats: Annotated[int, typer.Option("--repeats", "-r", min=1, help="Timed runs.")] = 1,
+    repeats: Annotated[int, typer.Option("--repeats", "-r", metavar="N", min=1, help="Timed runs.")] = 1,
     as_json: JsonOpt = False,
 ) -> None:
     """Wall time of `probeplan run --instance N --execute` (a fresh process, empty K, film included): target 60 s."""

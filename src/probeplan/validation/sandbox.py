@@ -28,6 +28,7 @@ import json
 import math
 import os
 import platform
+import select
 import shutil
 import signal
 import struct
@@ -318,18 +319,36 @@ def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limit
         shutil.rmtree(root, ignore_errors=True)
 
 
-def _wait_unreaped(proc: subprocess.Popen, timeout: float) -> bool:
-    """Wait until the child exits, without reaping it (so its process group id stays reserved)."""
+def _wait_unreaped(proc: subprocess.Popen[bytes], timeout: float) -> bool:
+    """Wait until the child exits, without reaping it (so its process group id stays reserved).
+
+    A pidfd becomes readable the moment the child exits, so the wait costs nothing beyond the script's own
+    time; where pidfds are missing, the child is polled every few milliseconds instead.
+    """
     deadline = time.monotonic() + timeout
-    delay = 0.002
+    try:
+        fd = os.pidfd_open(proc.pid)
+    except (AttributeError, OSError):
+        fd = -1
+    if fd >= 0:
+        try:
+            poller = select.poll()
+            poller.register(fd, select.POLLIN)
+            while True:
+                left = deadline - time.monotonic()
+                if poller.poll(max(left, 0.0) * 1000):
+                    return True
+                if left <= 0:
+                    return False
+        finally:
+            os.close(fd)
     while True:
         info = os.waitid(os.P_PID, proc.pid, os.WEXITED | os.WNOHANG | os.WNOWAIT)
         if info is not None:
             return True
         if time.monotonic() >= deadline:
             return False
-        time.sleep(delay)
-        delay = min(delay * 2, 0.05)
+        time.sleep(0.005)
 
 
 def _kill_group(proc: subprocess.Popen) -> None:
