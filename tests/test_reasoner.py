@@ -183,6 +183,38 @@ def test_confirm_checks_every_hit_and_twin_and_catches_a_look_alike(duplicate_sc
         assert kb.variants("black_1D_line")[0].checks[-1]["measured_property"] == "is_bendable"
 
 
+class FilmingLab(CountingLab):
+    """The MuJoCo lab recording frames of its probes, noting how many each probe was asked to record."""
+
+    def __init__(self, lab, frames: int) -> None:
+        super().__init__(lab)
+        self.frames_per_probe = frames
+        self.asked: list[int] = []
+
+    def probe(self, target, action, strength=1.0):
+        self.asked.append(self.frames_per_probe)
+        self.lab.frames_per_probe = self.frames_per_probe
+        try:
+            return super().probe(target, action, strength)
+        finally:
+            self.lab.frames_per_probe = 0
+
+
+def test_a_check_keeps_its_captures_and_plot_but_records_no_film(duplicate_scene, tmp_path):
+    with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+        first = FilmingLab(duplicate_scene, 4)
+        PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), tmp_path / "a").run(first)
+        assert sorted(first.asked) == [0, 4, 4]     # learning films its probe; the twin (_2) is only checked
+        assert list((tmp_path / "a" / "probes" / "black_1D_line").glob("animation_*.webp"))
+        again = FilmingLab(duplicate_scene, 4)
+        result = PropertyReasoner(kb, namers.create("offline"), ScriptedProber(ANSWERS), tmp_path / "b").run(again)
+        assert [o.kb_status for o in result.objects] == ["confirmed"] * 3
+        assert again.asked == [0, 0, 0] and again.frames_per_probe == 4    # checks film nothing; setting restored
+        check = tmp_path / "b" / "checks" / "black_1D_line"
+        assert (check / "after_top.png").is_file() and (check / "sensing.png").is_file()
+        assert not list(check.glob("*.webp"))
+
+
 def test_probe_policy_ignores_k_for_deciding_and_fills_it(duplicate_scene, tmp_path):
     with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
         kb.put(Entry("white_3D_cuboid", {Property.PLASTIC}, Provenance.MANUAL))

@@ -316,7 +316,17 @@ class PropertyReasoner:
         target = replace(obj.detection.probe_target(), label=obj.name, dimension=dim)
         self.progress(f"checking {obj.name} against {entry.label}", i, n)
         probe_before, decide_before = timings["probe"], timings["decide"]
-        record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
+        # A check is judged from its before / during / after captures and the arm's sensing, as a probe is;
+        # the film of the motion is left out (about half of a probe's cost here), so checking a known
+        # object costs a fraction of learning it. The check's images and sensing plot are kept.
+        frames = getattr(lab, "frames_per_probe", 0)
+        if frames:
+            lab.frames_per_probe = 0
+        try:
+            record, decision, failed = self._probe_until_decided(lab, target, action, obj.name, i, n, timings)
+        finally:
+            if frames:
+                lab.frames_per_probe = frames
         if record is None or decision is None:
             return self._unknown(obj, action, failed, i, n, reasoning)
         check_s = timings["probe"] - probe_before + timings["decide"] - decide_before
