@@ -34,6 +34,7 @@ import json
 import os
 import sys
 import types
+from typing import Any, TextIO, cast
 
 #: Modules a plan script may import (the paper's scripts need ``dataclasses`` only). ``functools``,
 #: ``copy`` and ``operator`` are left out on purpose: they look attributes up by a name given as a
@@ -188,7 +189,7 @@ def module_view(module: types.ModuleType) -> object:
     class ModuleView:
         __slots__ = ()
 
-        def __getattribute__(self, attr: str):
+        def __getattribute__(self, attr: str) -> Any:
             if attr.startswith("_") or attr in withheld or (exposed is not None and attr not in exposed):
                 raise AttributeError(f"module {name!r} has no public attribute {attr!r}")
             value = getattr(module, attr)
@@ -213,7 +214,7 @@ def module_view(module: types.ModuleType) -> object:
     return ModuleView()
 
 
-def guarded_import(name: str, globals=None, locals=None, fromlist=(), level: int = 0):
+def guarded_import(name: str, globals: Any = None, locals: Any = None, fromlist: Any = (), level: int = 0) -> Any:
     """``__import__`` for plan scripts: whitelisted absolute imports, answered with module views."""
     if level:
         raise ImportError("relative imports are not allowed in plan scripts")
@@ -237,7 +238,7 @@ def safe_type(obj: object) -> type:
     return cls
 
 
-def safe_builtins() -> dict:
+def safe_builtins() -> dict[str, Any]:
     table = {n: getattr(builtins, n) for n in SAFE_BUILTINS}
     table["type"] = safe_type
     table["__build_class__"] = builtins.__build_class__
@@ -257,10 +258,10 @@ _MS_NOSUID, _MS_NODEV, _MS_NOEXEC, _MS_REC, _MS_PRIVATE = 0x2, 0x4, 0x8, 0x4000,
 _SHARED_WRITABLE = ("/tmp", "/var/tmp", "/dev/shm")
 
 
-def _isolate_namespaces() -> dict:
+def _isolate_namespaces() -> dict[str, Any]:
     """A new network namespace (no interfaces but a downed loopback) and, as root, a private mount namespace
     in which the world-writable directories are replaced by small empty tmpfs mounts."""
-    report = {}
+    report: dict[str, Any] = {}
     try:
         import ctypes
 
@@ -308,7 +309,7 @@ def _own_process_count() -> int:
 UNGUARDED_PRELOAD = ("os", "pathlib", "socket", "subprocess", "time")
 
 
-def confine(limits: dict, preload: tuple[str, ...] = (), outer: str | None = None) -> dict:
+def confine(limits: dict[str, Any], preload: tuple[str, ...] = (), outer: str | None = None) -> dict[str, Any]:
     """Confine this process before any script code runs; report what was achieved.
 
     ``outer="bwrap"``: bubblewrap already gave the process its namespaces and a private
@@ -323,7 +324,7 @@ def confine(limits: dict, preload: tuple[str, ...] = (), outer: str | None = Non
                                            *preload]:
         importlib.import_module(name)
     if outer == "bwrap":
-        report = {"network": "isolated (bubblewrap: new network namespace)",
+        report: dict[str, Any] = {"network": "isolated (bubblewrap: new network namespace)",
                   "filesystem": "private read-only root (bubblewrap), 1 MB private /tmp"}
     else:
         report = _isolate_namespaces()
@@ -381,7 +382,7 @@ def _script_line(exc: BaseException) -> int | None:
     return line
 
 
-def run(request: dict) -> dict:
+def run(request: dict[str, Any]) -> dict[str, Any]:
     """Check and execute ``request['source']``; the result says only how the execution ended.
 
     Whether the plan is valid is not decided here: the trusted side judges what was printed.
@@ -405,7 +406,7 @@ def run(request: dict) -> dict:
     main = types.ModuleType("__main__")
     main.__dict__["__builtins__"] = script_builtins
     sys.modules["__main__"] = main
-    verdict: dict = {"status": "ok", "message": None}
+    verdict: dict[str, Any] = {"status": "ok", "message": None}
     try:
         exec(code, main.__dict__)
     except MemoryError:
@@ -439,7 +440,7 @@ def main() -> None:
     os.dup2(devnull, 0)
     os.close(devnull)
     out = os.fdopen(request["verdict_fd"], "w")
-    sys.stdout.reconfigure(line_buffering=True)  # keep what was printed if the process is killed
+    cast(Any, sys.stdout).reconfigure(line_buffering=True)  # keep what was printed if the process is killed
     isolation = confine(request["limits"], () if request.get("guard", True) else UNGUARDED_PRELOAD,
                         request.get("outer"))
     verdict = run(request)

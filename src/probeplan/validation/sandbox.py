@@ -40,6 +40,7 @@ import time
 from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
+from typing import Any
 
 from ..model import ProbeplanError
 
@@ -63,7 +64,7 @@ class Limits:
     def cpu_s(self) -> int:
         return max(1, math.ceil(self.timeout_s))
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"timeout_s": self.timeout_s, "cpu_s": self.cpu_s, "memory_mb": self.memory_mb,
                 "file_size_mb": self.file_size_mb}
 
@@ -86,7 +87,7 @@ class SandboxRun:
     message: str | None            # the syntax error, the refusal, the exception or why it was stopped
     output: str                    # everything the script printed
     timed_out: bool = False
-    isolation: dict = field(default_factory=dict)
+    isolation: dict[str, Any] = field(default_factory=dict)
     returncode: int | None = None
 
 
@@ -236,7 +237,7 @@ def _stopped_by(returncode: int, limits: Limits) -> tuple[str, bool]:
     return f"stopped: the sandbox exited with code {returncode} without a verdict", False
 
 
-def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limits(),
+def run_in_sandbox(source: str, goal: dict[str, Any] | None = None, limits: Limits = Limits(),
                    language_guard: bool = True, os_layer: bool = True) -> SandboxRun:
     """Run a plan script in the sandbox; what it printed is returned for the trusted side to judge.
 
@@ -277,13 +278,14 @@ def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limit
             if bwrap:
                 cmd, cwd = bwrap_command(bwrap, seccomp_fd), "/"
             else:
-                cmd, cwd = [sys.executable, "-I", "-S", "-X", "utf8", str(GUARD)], workdir
+                cmd, cwd = [sys.executable, "-I", "-S", "-X", "utf8", str(GUARD)], str(workdir)
             proc = subprocess.Popen(
                 cmd, stdin=subprocess.PIPE, stdout=out, stderr=err, cwd=cwd,
                 env=dict(CLEAN_ENV, HOME=str(workdir), TMPDIR=str(workdir)),
                 pass_fds=tuple(fds), start_new_session=True, close_fds=True,
             )
             try:
+                assert proc.stdin is not None                  # asked for with stdin=PIPE
                 proc.stdin.write(json.dumps(request).encode())
                 proc.stdin.close()
             except BrokenPipeError:
@@ -309,11 +311,11 @@ def run_in_sandbox(source: str, goal: dict | None = None, limits: Limits = Limit
                               returncode=proc.returncode)
         known = (SandboxStatus.OK, SandboxStatus.SYNTAX_ERROR, SandboxStatus.BLOCKED, SandboxStatus.RUNTIME_ERROR)
         status = SandboxStatus(data["status"]) if data["status"] in known else SandboxStatus.STOPPED
-        message = data.get("message")
+        said = data.get("message")
         inner = data.get("isolation")
         if isinstance(inner, dict):
             layers.update({k: v for k, v in inner.items() if k not in layers})
-        return SandboxRun(status, str(message)[:2000] if message is not None else None, output,
+        return SandboxRun(status, str(said)[:2000] if said is not None else None, output,
                           isolation=layers, returncode=proc.returncode)
     finally:
         shutil.rmtree(root, ignore_errors=True)
@@ -351,7 +353,7 @@ def _wait_unreaped(proc: subprocess.Popen[bytes], timeout: float) -> bool:
         time.sleep(0.005)
 
 
-def _kill_group(proc: subprocess.Popen) -> None:
+def _kill_group(proc: subprocess.Popen[bytes]) -> None:
     """Kill the child and anything it managed to start, then reap it."""
     try:
         os.killpg(proc.pid, signal.SIGKILL)
