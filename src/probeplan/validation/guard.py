@@ -34,7 +34,7 @@ import json
 import os
 import sys
 import types
-from typing import Any, TextIO, cast
+from typing import Any, cast
 
 #: Modules a plan script may import (the paper's scripts need ``dataclasses`` only). ``functools``,
 #: ``copy`` and ``operator`` are left out on purpose: they look attributes up by a name given as a
