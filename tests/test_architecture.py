@@ -78,6 +78,20 @@ def test_registries_import_nothing_until_a_backend_is_made():
     assert out.strip() == "['fast-downward', 'fast-downward-opt', 'llm'] [] False"
 
 
+def test_probers_and_benchmarks_are_listed_without_importing_them():
+    out = _fresh("import sys; from probeplan.reasoner.probing import probers; "
+                 "from probeplan.bench.benchmark import benchmarks; "
+                 "names = probers.names(), benchmarks.names(); "
+                 "mods = ('probeplan.reasoner.probing.measured', 'probeplan.reasoner.probing.language', "
+                 "'probeplan.bench.probing', 'probeplan.bench.planning'); "
+                 "before = [m for m in mods if m in sys.modules]; "
+                 "p = probers.factory('robot'); b = benchmarks.create('naming'); "
+                 "print(sorted(names[0]), sorted(names[1]), before, p.__name__, b.name, "
+                 "'probeplan.reasoner.probing.measured' in sys.modules)")
+    assert out.strip() == ("['image', 'image+name', 'measured', 'robot', 'robot+tree'] "
+                           "['detection', 'naming', 'planning', 'probing'] [] robot naming False")
+
+
 def test_a_name_is_taken_once():
     reg: Registry[object] = Registry("widget", {"a": "collections:OrderedDict"})
     with pytest.raises(DuplicateName, match="widget 'a' is defined twice"):

@@ -9,7 +9,6 @@ name through :data:`benchmarks`, like every other backend in probeplan.
 from __future__ import annotations
 
 import abc
-import importlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -165,20 +164,17 @@ class Benchmark(abc.ABC):
         return list(keys)
 
 
-#: Benchmarks by name: ``benchmarks.create("planning")``.
-benchmarks: Registry[Benchmark] = Registry("benchmark")
-
-#: The modules that define the benchmarks; imported on first use, also in worker processes.
-BENCHMARK_MODULES = ("planning", "detection", "naming", "probing")
+#: Benchmarks by name: ``benchmarks.create("planning")``. Each module is imported when its name is first
+#: created (also in worker processes); a test or script may add one with ``@benchmarks.register``.
+benchmarks: Registry[Benchmark] = Registry("benchmark", {
+    "planning": "probeplan.bench.planning:PlanningBenchmark",
+    "detection": "probeplan.bench.detection:DetectionBenchmark",
+    "naming": "probeplan.bench.naming:NamingBenchmark",
+    "probing": "probeplan.bench.probing:ProbingBenchmark",
+})
 #: The order ``bench all`` runs them in: cheapest first, so early failures show quickly.
 ALL_ORDER = ("planning", "naming", "detection", "probing")
 
 
-def load_benchmarks() -> Registry[Benchmark]:
-    for mod in BENCHMARK_MODULES:
-        importlib.import_module(f"{__package__}.{mod}")
-    return benchmarks
-
-
 def get_benchmark(name: str) -> Benchmark:
-    return load_benchmarks().create(name)
+    return benchmarks.create(name)

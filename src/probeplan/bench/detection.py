@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..model import ProbeplanError
-from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
+from .benchmark import Benchmark, Summary, SweepOptions, Table
 from .paper import paper
 from .plots import grouped_bars
 from .scoring import pct
@@ -38,7 +38,6 @@ def detection_rates(records: list[dict]) -> dict:
     }
 
 
-@benchmarks.register("detection")
 class DetectionBenchmark(Benchmark):
     name = "detection"
     title = "Object detection"

@@ -16,7 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..model import ProbeplanError
-from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
+from .benchmark import Benchmark, Summary, SweepOptions, Table
 from .paper import paper
 from .plots import grouped_bars
 from .scoring import index_order, name_parts_ok, pct
@@ -47,7 +47,6 @@ def _cells(rates: dict) -> list:
     return [rates.get("n", 0), rates.get("dim"), rates.get("shape"), rates.get("total"), rates.get("color")]
 
 
-@benchmarks.register("naming")
 class NamingBenchmark(Benchmark):
     name = "naming"
     title = "Object naming"

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from ..dataset import instance_task
 from ..model import ProbeplanError, optimal_plan_length
-from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
+from .benchmark import Benchmark, Summary, SweepOptions, Table
 from .paper import paper
 from .plots import curves
 from .scoring import pct
@@ -60,7 +60,6 @@ def planning_rates(records: list[dict]) -> dict:
     }
 
 
-@benchmarks.register("planning")
 class PlanningBenchmark(Benchmark):
     name = "planning"
     title = "Task planning and replanning"

@@ -29,7 +29,7 @@ import yaml
 
 from ..dataset import ground_truth, lookalikes, paper_object, paper_objects
 from ..model import ObjectName, ProbeplanError, Property
-from .benchmark import Benchmark, Summary, SweepOptions, Table, benchmarks
+from .benchmark import Benchmark, Summary, SweepOptions, Table
 from .paper import paper
 from .plots import grouped_bars
 from .scoring import index_order, pct
@@ -74,7 +74,6 @@ def user_truth(directory: str | Path) -> dict[str, Property]:
     return out
 
 
-@benchmarks.register("probing")
 class ProbingBenchmark(Benchmark):
     name = "probing"
     title = "Property probing"

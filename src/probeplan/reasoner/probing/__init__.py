@@ -7,7 +7,5 @@ language-model variants ``image``, ``image+name``, ``robot`` and ``robot+tree``
 """
 
 from .base import ProbeDecision, Prober, probers
-from . import language as _language  # noqa: F401  (registers the language-model variants)
-from . import measured as _measured  # noqa: F401  (registers "measured", the decision tree on measured deformation)
 
 __all__ = ["ProbeDecision", "Prober", "probers"]

@@ -52,4 +52,10 @@ class Prober(abc.ABC):
 
 
 #: Probers by name: ``probers.create("measured")``, ``probers.create("robot", model=chat_model)``.
-probers: Registry[Prober] = Registry("prober")
+probers: Registry[Prober] = Registry("prober", {
+    "measured": "probeplan.reasoner.probing.measured:MeasuredProber",
+    "image": "probeplan.reasoner.probing.language:image",
+    "image+name": "probeplan.reasoner.probing.language:image_and_name",
+    "robot": "probeplan.reasoner.probing.language:robot",
+    "robot+tree": "probeplan.reasoner.probing.language:robot_and_tree",
+})

@@ -13,7 +13,7 @@ from typing import Sequence
 
 from ...lab.base import ProbeRecord
 from ...model import ProbeplanError
-from .base import ProbeDecision, Prober, probers
+from .base import ProbeDecision, Prober
 
 #: The variants, as prober names.
 LLM_VARIANTS = ("image", "image+name", "robot", "robot+tree")
@@ -54,13 +54,21 @@ class LanguageModelProber(Prober):
         return ProbeDecision(result.property, evidence, self.name)
 
 
-def _factory(variant: str):
-    def create(model=None, views: Sequence[str] = ("side",), vit_weights=None) -> LanguageModelProber:
-        return LanguageModelProber(variant, model, views, vit_weights)
-
-    create.__doc__ = f"The {variant!r} language-model prober."
-    return create
+def image(model=None, views: Sequence[str] = ("side",), vit_weights=None) -> LanguageModelProber:
+    """The ``image`` prober: the model sees the probe's captures only."""
+    return LanguageModelProber("image", model, views, vit_weights)
 
 
-for _variant in LLM_VARIANTS:
-    probers.register(_variant)(_factory(_variant))
+def image_and_name(model=None, views: Sequence[str] = ("side",), vit_weights=None) -> LanguageModelProber:
+    """The ``image+name`` prober: the captures and the object's name."""
+    return LanguageModelProber("image+name", model, views, vit_weights)
+
+
+def robot(model=None, views: Sequence[str] = ("side",), vit_weights=None) -> LanguageModelProber:
+    """The ``robot`` prober: the captures of the robot's action, before, during and after."""
+    return LanguageModelProber("robot", model, views, vit_weights)
+
+
+def robot_and_tree(model=None, views: Sequence[str] = ("side",), vit_weights=None) -> LanguageModelProber:
+    """The ``robot+tree`` prober: the robot's captures, reasoned through the decision tree."""
+    return LanguageModelProber("robot+tree", model, views, vit_weights)

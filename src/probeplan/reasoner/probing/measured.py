@@ -29,7 +29,7 @@ import yaml
 
 from ...lab.base import ProbeFailed, ProbeRecord
 from ...model import ELASTIC_PROPERTY, Dimension, ObjectName, ProbeplanError, Property
-from .base import ProbeDecision, Prober, probers
+from .base import ProbeDecision, Prober
 from .features import measure
 
 THRESHOLDS_FILE = "thresholds.yaml"
@@ -175,7 +175,6 @@ def decide(record: ProbeRecord, name: str, thresholds: Thresholds | None = None)
     return ProbeDecision(prop, evidence, method="measured", margin=margin)
 
 
-@probers.register("measured")
 class MeasuredProber(Prober):
     """Decides from the measured deformation and recovery, with the calibrated thresholds."""
 
