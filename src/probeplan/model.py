@@ -124,6 +124,30 @@ class Primitive(str, Enum):
     PUSH = "push"
 
 
+class Source(str, Enum):
+    """Where a run took an object's property from."""
+
+    KB = "kb"                  # the knowledge base (trusted or confirmed by a check)
+    PROBED = "probed"          # decided from the robot's probe in this run
+    UNKNOWN = "unknown"        # every probe failed: planned with the conservative assumption, not stored
+
+    def __str__(self) -> str:
+        return self.value
+
+
+class KbStatus(str, Enum):
+    """What became of an object's knowledge-base lookup (docs/knowledge.md)."""
+
+    TRUSTED = "trusted"            # a name hit used as stored
+    CONFIRMED = "confirmed"        # a name hit the robot's check agreed with
+    CONTRADICTED = "contradicted"  # a name hit the check disagreed with: a look-alike, decided afresh
+    PROBED = "probed"              # no usable hit: probed and learned
+    UNKNOWN = "unknown"            # could not be probed: nothing used from K, nothing stored
+
+    def __str__(self) -> str:
+        return self.value
+
+
 class ProbeAction(str, Enum):
     """The deforming probing actions, one per dimension (paper Sec. 4.1.2); each is followed by recover."""
 

@@ -3,9 +3,9 @@
 The run writes it as ``run.json`` (:meth:`RunResult.to_dict`, field for field
 the JSON documented in docs/run.md), the report is built from it, and
 :meth:`RunResult.from_dict` reads a finished run back, so a report can be
-rebuilt from ``run.json``. The per-object, per-detection and per-round entries
-are the JSON their own stages write (``ObjectReport.to_dict``,
-``Detection.to_dict``, ``Round.to_dict``) and stay dictionaries here.
+rebuilt from ``run.json``. Each object is an :class:`ObjectOutcome`; the
+per-detection and per-round entries are the JSON their own stages write
+(``Detection.to_dict``, ``Round.to_dict``) and stay dictionaries here.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, fields
 from typing import Any
 
+from .model import KbStatus, Source
 from .planning.loop import Case, Round
 from .validation import ScriptVerdict
 
@@ -87,6 +88,31 @@ class ValidationSummary:
 
 
 @dataclass
+class ObjectOutcome:
+    """One object of the run: its property, where it came from, and the evidence for it."""
+
+    name: str
+    properties: list[str]                   # property values, e.g. ["is_compressible"]
+    source: Source
+    kb_status: KbStatus
+    kb: JSON                                # variant used, similarity, the check, warnings (docs/knowledge.md)
+    provenance: str                         # of the K entry: probed, manual or imported ("" when unknown)
+    evidence: JSON                          # the probe's action, images, media, decision (docs/probing.md)
+    detection: JSON                         # where perception found it: index, perception_name, position, …
+
+    def to_dict(self) -> JSON:
+        return {"name": self.name, "properties": list(self.properties), "source": self.source.value,
+                "kb_status": self.kb_status.value, "kb": self.kb, "provenance": self.provenance,
+                "evidence": self.evidence, "detection": self.detection}
+
+    @classmethod
+    def from_dict(cls, d: JSON) -> "ObjectOutcome":
+        return cls(str(d["name"]), [str(p) for p in d.get("properties", [])], Source(d["source"]),
+                   KbStatus(d.get("kb_status", "probed")), dict(d.get("kb") or {}), str(d.get("provenance", "")),
+                   dict(d.get("evidence") or {}), dict(d.get("detection") or {}))
+
+
+@dataclass
 class RunResult:
     """One run, as ``run.json`` holds it (same field names, same order)."""
 
@@ -94,7 +120,7 @@ class RunResult:
     scene: SceneInfo
     stages: StageChoices
     kb: str                                   # the knowledge base's path
-    objects: list[JSON]                       # per object: name, properties, source (probed / kb / unknown), evidence …
+    objects: list[ObjectOutcome]
     probed: int
     known: int
     naming: JSON
@@ -135,6 +161,8 @@ class RunResult:
             value = getattr(self, f.name)
             if isinstance(value, ValidationSummary):
                 value = value.to_dict()
+            elif f.name == "objects":
+                value = [o.to_dict() for o in value]
             elif isinstance(value, (SceneInfo, StageChoices)):
                 value = {g.name: getattr(value, g.name) for g in fields(value)}
             d[f.name] = value
@@ -150,6 +178,8 @@ class RunResult:
             value = d[f.name]
             if f.name == "validation":
                 value = ValidationSummary.from_dict(value)
+            elif f.name == "objects":
+                value = [ObjectOutcome.from_dict(o) for o in value]
             elif f.name in cls._NESTED:
                 value = cls._NESTED[f.name](**value)
             kwargs[f.name] = value

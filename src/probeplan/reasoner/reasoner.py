@@ -55,7 +55,7 @@ from ..knowledge import Entry, KbPolicy, KnowledgeBase, Match, Provenance
 from ..knowledge.signature import fingerprint, fingerprint_similarity, visual_signature
 from ..lab.base import PHASES, Lab, ProbeFailed, ProbeRecord, ProbeRefused, Views
 from ..model import (
-    ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Task, possible_properties,
+    KbStatus, ObjectName, ProbeAction, ProbeplanError, Property, SceneObject, Source, Task, possible_properties,
 )
 from .namers import Namer, NamedObject
 from .perception import DetectedObject, Perception, perceive
@@ -63,9 +63,9 @@ from .probing import ProbeDecision, Prober
 from .probing.reprobe import decide_with_reprobe
 
 #: Where an object's properties came from in this run.
-SOURCE_KB = "kb"
-SOURCE_PROBED = "probed"
-SOURCE_UNKNOWN = "unknown"
+SOURCE_KB = Source.KB
+SOURCE_PROBED = Source.PROBED
+SOURCE_UNKNOWN = Source.UNKNOWN
 
 #: What the planner assumes about an object that could not be probed: the property whose rules are the
 #: strictest (rule 5: never bent, folded or pushed; rule 1: placed only after a compressible object), so a
@@ -74,10 +74,10 @@ UNKNOWN_ASSUMPTION = Property.PLASTIC
 
 #: What the knowledge base did for an object: used as stored, checked and agreed, checked and
 #: found a look-alike (decided afresh), or nothing (probed because unknown or under ``probe``).
-STATUS_TRUSTED = "trusted"
-STATUS_CONFIRMED = "confirmed"
-STATUS_CONTRADICTED = "contradicted"
-STATUS_PROBED = "probed"
+STATUS_TRUSTED = KbStatus.TRUSTED
+STATUS_CONFIRMED = KbStatus.CONFIRMED
+STATUS_CONTRADICTED = KbStatus.CONTRADICTED
+STATUS_PROBED = KbStatus.PROBED
 STATUSES = (STATUS_TRUSTED, STATUS_CONFIRMED, STATUS_CONTRADICTED, STATUS_PROBED)
 
 #: How many times an object is probed again after a failed attempt before the reasoner gives up.
@@ -114,20 +114,20 @@ class ReasonedObject:
     name: str
     detection: DetectedObject
     properties: frozenset[Property]
-    source: str                              # SOURCE_KB, SOURCE_PROBED or SOURCE_UNKNOWN
+    source: Source
     provenance: str                          # of the K entry: probed, manual or imported ("" when unknown)
     evidence: dict
     probe: ProbeFiles | None = None          # only when probed in this run
     decision: ProbeDecision | None = None
-    kb_status: str = STATUS_PROBED           # one of STATUSES
+    kb_status: KbStatus = KbStatus.PROBED
     kb: dict = field(default_factory=dict)   # variant used, similarity, variants of the name, the check, warnings
 
     def scene_object(self) -> SceneObject:
         return SceneObject(self.name, self.properties)
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "properties": sorted(p.value for p in self.properties), "source": self.source,
-                "kb_status": self.kb_status, "kb": self.kb,
+        return {"name": self.name, "properties": sorted(p.value for p in self.properties),
+                "source": self.source.value, "kb_status": self.kb_status.value, "kb": self.kb,
                 "provenance": self.provenance, "evidence": self.evidence,
                 "detection": {"index": self.detection.index, "perception_name": self.detection.name,
                               "position": [round(v, 4) for v in self.detection.position],
@@ -152,7 +152,7 @@ class Reasoning:
 
     def kb_counts(self) -> dict[str, int]:
         """How many objects were trusted, confirmed, contradicted (look-alike found) and probed."""
-        return {s: sum(o.kb_status == s for o in self.objects) for s in STATUSES}
+        return {s.value: sum(o.kb_status is s for o in self.objects) for s in STATUSES}
 
     def check_cost(self) -> dict:
         """What the checks of K hits cost: how many, how many probes, the seconds of probing and deciding here,
@@ -462,7 +462,7 @@ class PropertyReasoner:
                     "attempts": len(failed), "failed_attempts": failed}
         self.progress(f"{obj.name}: unknown (planned as {UNKNOWN_ASSUMPTION.word})", i + 1, n)
         return ReasonedObject(obj.name, obj.detection, frozenset({UNKNOWN_ASSUMPTION}), SOURCE_UNKNOWN, "",
-                              evidence, kb_status=SOURCE_UNKNOWN)     # counted in none of the K statuses
+                              evidence, kb_status=KbStatus.UNKNOWN)   # counted in none of the K statuses
 
     def _probe_until_decided(self, lab: Lab, target, action: ProbeAction, name: str, i: int, n: int,
                              timings: dict[str, float]

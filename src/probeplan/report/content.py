@@ -13,8 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from ..instance.describe import INIT_HEADER
-from ..model import CONSTRAINTS, PROPERTY_MEANINGS, ObjectName, Property
-from ..result import RunResult
+from ..model import CONSTRAINTS, PROPERTY_MEANINGS, KbStatus, ObjectName, Property, Source
+from ..result import ObjectOutcome, RunResult
 from .blocks import Block, Bullets, Code, Columns, Details, Figure, Figures, Heading, Nav, Para, Table
 
 _STAGE_WORDS = {
@@ -167,7 +167,7 @@ def _kb_summary(run: RunResult) -> list[Block]:
 
 def _checks(run: RunResult) -> list[Block]:
     """Each check of a knowledge-base hit, with what it compared and the images it took."""
-    checked = [o for o in run.objects if (o.get("kb") or {}).get("check")]
+    checked = [o for o in run.objects if o.kb.get("check")]
     if not checked:
         return []
     blocks: list[Block] = [
@@ -176,13 +176,13 @@ def _checks(run: RunResult) -> list[Block]:
              "A check that agrees uses the entry; one that disagrees has found a look-alike, whose property the "
              "check itself decides, and which is stored as a variant of the name.")]
     for o in checked:
-        kb, c = o["kb"], o["kb"]["check"]
+        kb, c = o.kb, o.kb["check"]
         verdict = "agreed" if c.get("agreed") else "disagreed: look-alike"
         sim = c.get("fingerprint_similarity")
-        line = (f"checked against {ObjectName.parse(o['name']).base}#{c.get('checked_variant')} ({_words(c.get('stored_properties') or [])}) with a {c.get('action')}: "
+        line = (f"checked against {ObjectName.parse(o.name).base}#{c.get('checked_variant')} ({_words(c.get('stored_properties') or [])}) with a {c.get('action')}: "
                 f"measured {_words([c.get('measured_property')])}, {verdict}; {c.get('probes')} probe(s), "
                 f"{c.get('seconds', 0):.2f} s" + (f"; fingerprint similarity {sim:.2f}" if sim is not None else ""))
-        blocks += [Heading(4, f"{o['name']}: {verdict}"), Para(line, "ok" if c.get("agreed") else "bad")]
+        blocks += [Heading(4, f"{o.name}: {verdict}"), Para(line, "ok" if c.get("agreed") else "bad")]
         if c.get("summary"):
             blocks.append(Para(f"In short: {c['summary']}"))
         images = c.get("images") or {}
@@ -224,29 +224,29 @@ def _scene(run: RunResult) -> list[Block]:
     return blocks
 
 
-def _source_words(o: dict) -> str:
-    status, kb = o.get("kb_status"), o.get("kb") or {}
+def _source_words(o: ObjectOutcome) -> str:
+    status, kb = o.kb_status, o.kb
     variant = f"#{kb['variant']}" if kb.get("variant") else ""
     if status == "contradicted":
         return f"look-alike of K's {variant}: decided afresh by the check, stored as #{kb.get('stored_as')}"
     if status == "confirmed":
-        return f"knowledge base {variant} ({o['provenance']}), confirmed by a check"
+        return f"knowledge base {variant} ({o.provenance}), confirmed by a check"
     if status == "trusted":
-        return (f"knowledge base {variant} ({o['provenance']}), trusted"
+        return (f"knowledge base {variant} ({o.provenance}), trusted"
                 + (" — possible look-alike" if kb.get("lookalike_warning") else ""))
-    if o["source"] == "probed":
+    if o.source is Source.PROBED:
         return "probed in this run"
-    if o["source"] == "unknown":
+    if o.source is Source.UNKNOWN:
         return "unknown: could not be probed (planned with the conservative assumption; not stored)"
-    return f"knowledge base ({o['provenance']})"
+    return f"knowledge base ({o.provenance})"
 
 
-def _evidence_line(o: dict) -> str:
-    ev = o["evidence"] or {}
+def _evidence_line(o: ObjectOutcome) -> str:
+    ev = o.evidence
     method = ev.get("method", "")
-    if o["source"] == "kb":
+    if o.source is Source.KB:
         return f"stored earlier{', decided by ' + method if method else ''}"
-    if o["source"] == "unknown":
+    if o.source is Source.UNKNOWN:
         failed = ev.get("failed_attempts") or [{}]
         return (f"{ev.get('action', '')} failed {ev.get('attempts', len(failed))} time(s); last: "
                 f"{failed[-1].get('error', '')}")
@@ -260,8 +260,8 @@ def _evidence_line(o: dict) -> str:
 def _properties(run: RunResult) -> list[Block]:
     rows, tones = [], []
     for o in run.objects:
-        rows.append([o["name"], _words(o["properties"]), _source_words(o), _evidence_line(o)])
-        tones.append("bad" if o["source"] == "unknown" else o["source"])
+        rows.append([o.name, _words(o.properties), _source_words(o), _evidence_line(o)])
+        tones.append("bad" if o.source is Source.UNKNOWN else o.source.value)
     meanings = [f"`{p.value}`: {PROPERTY_MEANINGS[p]}" for p in Property]
     return [Heading(2, "2. Physical properties", "properties"),
             Para("Each object's property and where it came from. A probed object was acted on by the robot in this "
@@ -360,16 +360,16 @@ def _probe_figures(images: dict, view: str) -> Figures:
 
 def _probes(run: RunResult) -> list[Block]:
     blocks: list[Block] = [Heading(2, "3. Probes", "probes")]
-    probed = [o for o in run.objects if o["source"] == "probed" and o.get("kb_status") != "contradicted"]
-    known = [o for o in run.objects if o["source"] == "kb"]
-    unknown = [o for o in run.objects if o["source"] == "unknown"]
+    probed = [o for o in run.objects if o.source is Source.PROBED and o.kb_status is not KbStatus.CONTRADICTED]
+    known = [o for o in run.objects if o.source is Source.KB]
+    unknown = [o for o in run.objects if o.source is Source.UNKNOWN]
     if not probed and not unknown:
         blocks.append(Para("Nothing was probed: every object was already in the knowledge base."))
     for o in probed:
-        ev = o["evidence"]
+        ev = o.evidence
         action = ev.get("action", "")
         images = ev.get("images") or {}
-        blocks += [Heading(3, f"{o['name']}: {action} → {_words(o['properties'])}"),
+        blocks += [Heading(3, f"{o.name}: {action} → {_words(o.properties)}"),
                    Para(f"The robot {_ACTION_WORDS.get(action, action)}, then undid the action and let go. The three "
                         f"images are the scene before the action, during it, and after recovery; the property was "
                         f"decided by `{ev.get('method', '')}`."),
@@ -380,8 +380,8 @@ def _probes(run: RunResult) -> list[Block]:
         if ev.get("sensing"):
             blocks.append(Para(f"The robot's sensing over time (CSV, one row per sample): `{_rel(ev['sensing'], run)}`"))
     for o in unknown:
-        ev = o["evidence"] or {}
-        blocks += [Heading(3, f"{o['name']}: {ev.get('action', '')} failed → unknown"),
+        ev = o.evidence
+        blocks += [Heading(3, f"{o.name}: {ev.get('action', '')} failed → unknown"),
                    Para(f"Every attempt to probe it failed, so its property is unknown. The plan treats it as "
                         f"{_words([ev.get('assumed', 'is_plastic')])} (never bent, folded or pushed; placed only once a "
                         "compressible object is in the bin), and it was not added to the knowledge base.", "bad"),
@@ -394,13 +394,13 @@ def _probes(run: RunResult) -> list[Block]:
                    Para("These came from the knowledge base with no action. When an earlier run probed them, its "
                         "images are shown if they are still on disk.")]
         for o in known:
-            ev = o["evidence"] or {}
+            ev = o.evidence
             images = ev.get("images") or {}
             inner: list[Block] = []
             if images:
                 inner.append(_probe_figures(images, "side"))
             inner += _evidence_blocks(ev)
-            line = f"`{o['name']}`: {_words(o['properties'])} ({o['provenance']}"
+            line = f"`{o.name}`: {_words(o.properties)} ({o.provenance}"
             line += f", {ev.get('method')}" if ev.get("method") else ""
             blocks.append(Details(line + ")", inner or [Para("no evidence stored")]))
     return blocks
@@ -620,7 +620,7 @@ def _failure(run: RunResult) -> list[Block]:
         blocks += [Heading(3, "Warnings"), Bullets(run.warnings)]
     if run.objects:
         blocks += [Table(["object", "property", "source"],
-                         [[o["name"], _words(o["properties"]), o["source"]] for o in run.objects])]
+                         [[o.name, _words(o.properties), o.source.value] for o in run.objects])]
     return blocks + _costs(run)
 
 

@@ -67,7 +67,7 @@ def bench_run(out: Path, *, instance: int = 15, repeats: int = 3, seed: int = 0,
             wall, data = _one(base + ["--kb-policy", policy], out / f"{label}_{i}")
             walls[kind].append(wall)
             stages[kind].append(data.timings)
-            sources[kind].append(",".join(sorted({o.get("kb_status", o["source"]) for o in data.objects})))
+            sources[kind].append(",".join(sorted({o.kb_status.value for o in data.objects})))
     result = {"instance": instance, "seed": seed, "repeats": repeats, "kb_policies": list(policies),
               "command": f"probeplan bench run --instance {instance} --repeats {repeats}"
                          + (f" --seed {seed}" if seed else "") + f" --kb-policy {','.join(policies)} --out {out}",

@@ -24,7 +24,7 @@ from ..fileio import write_atomically
 from ..images import save_png
 from ..planning import PlanningConfig, PlanningOutcome, solve
 from ..reasoner.reasoner import PropertyReasoner, Reasoning
-from ..result import RUN_FORMAT, RunResult, SceneInfo, StageChoices, ValidationSummary
+from ..result import RUN_FORMAT, ObjectOutcome, RunResult, SceneInfo, StageChoices, ValidationSummary
 from .options import RunOptions
 from .progress import Progress
 
@@ -212,7 +212,7 @@ def _failed(options: RunOptions, scene: LabScene, scene_source: str, kb_path: st
         scene=SceneInfo(scene.name, scene_source, scene.instruction, options.seed, len(scene.objects)),
         stages=StageChoices(**options.stages()),
         kb=kb_path,
-        objects=[o.to_dict() for o in objects],
+        objects=[ObjectOutcome.from_dict(o.to_dict()) for o in objects],
         probed=sum(o.source == "probed" for o in objects),
         known=sum(o.source == "kb" for o in objects),
         naming=reasoning.naming if reasoning is not None else {},
@@ -265,7 +265,7 @@ def _result(options: RunOptions, scene: LabScene, scene_source: str, kb_path: st
         scene=SceneInfo(scene.name, scene_source, scene.instruction, options.seed, len(scene.objects)),
         stages=StageChoices(**options.stages()),
         kb=kb_path,
-        objects=[o.to_dict() for o in reasoning.objects],
+        objects=[ObjectOutcome.from_dict(o.to_dict()) for o in reasoning.objects],
         probed=sum(o.source == "probed" for o in reasoning.objects),
         known=sum(o.source == "kb" for o in reasoning.objects),
         kb_policy=reasoning.kb_policy,
