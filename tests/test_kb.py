@@ -202,14 +202,18 @@ def test_export_import_round_trip_keeps_everything(kb, tmp_path):
         assert other.entries() == before
 
 
-def test_import_merge_skips_known_names_and_marks_unsourced_entries(kb):
+def test_import_merge_keeps_k_adds_new_look_alikes_and_marks_unsourced_entries(kb):
     old = _fill(kb)
     counts = kb.import_({"format": EXPORT_FORMAT, "entries": [
-        {"name": "red_3D_cuboid", "properties": ["is_rigid"]},
+        {"name": "red_3D_cuboid", "properties": ["is_plastic"], "evidence": {"from": "elsewhere"}},
+        {"name": "red_3D_cuboid", "variant": 1, "properties": ["is_rigid"]},
         {"name": "white_3D_cylinder", "properties": ["is_compressible"]},
     ]})
-    assert counts == {"added": 1, "updated": 0, "skipped": 1, "removed": 0}
-    assert kb.get("red_3D_cuboid") == old[1]
+    assert counts == {"added": 2, "updated": 0, "skipped": 1, "removed": 0}
+    variants = kb.variants("red_3D_cuboid")
+    assert variants[0] == old[1]                        # K's own variant is untouched ...
+    assert [(v.variant, v.properties) for v in variants] == [(1, {Property.PLASTIC}), (2, {Property.RIGID})]
+    assert variants[1].provenance is Provenance.IMPORTED  # ... and the other look-alike is added after it
     new = kb.get("white_3D_cylinder")
     assert new.provenance is Provenance.IMPORTED and _is_utc_iso(new.created_at)
 

@@ -252,13 +252,14 @@ class KnowledgeBase:
     def import_(self, data: Any, replace: bool = False) -> dict[str, int]:
         """Read entries in the :meth:`export` format (or the older ``probeplan-kb/1``), all or nothing.
 
-        Merge (default): names not in K are added with all their variants;
-        names already in K are left as they are (``skipped``, counted per
-        entry). ``replace=True``: K afterwards holds exactly the file's entries
-        (``removed`` counts the variants that were dropped, ``updated`` the
-        ones that were overwritten). Entries keep the provenance, timestamps,
-        variant numbers, signatures and checks the file gives; entries without
-        a provenance become ``imported``, missing timestamps become now.
+        Merge (default): nothing in K is overwritten. A variant whose name is not in K is added; one whose
+        name is in K is added as a new variant of that name (numbered after K's own) when K holds no variant
+        of it with the same properties (another look-alike, learned elsewhere), and skipped when K does
+        (``skipped``, counted per entry). ``replace=True``: K afterwards holds exactly the file's entries
+        (``removed`` counts the variants that were dropped, ``updated`` the ones that were overwritten).
+        Entries keep the provenance, timestamps, variant numbers (a variant added under a known name is
+        renumbered), signatures and checks the file gives; entries without a provenance become
+        ``imported``, missing timestamps become now.
 
         Returns the counts ``added``, ``updated``, ``skipped``, ``removed``.
         """
@@ -267,13 +268,22 @@ class KnowledgeBase:
         counts = {"added": 0, "updated": 0, "skipped": 0, "removed": 0}
         with self._transaction() as conn:
             existing = {(r[0], r[1]) for r in conn.execute("SELECT name, variant FROM variants")}
-            known_names = {n for n, _ in existing}
+            held: dict[str, list[frozenset[str]]] = {}
+            for e in self.entries():
+                held.setdefault(e.name, []).append(frozenset(p.value for p in e.properties))
             if replace:
                 counts["removed"] = len(existing - {(e.name, e.variant) for e in incoming})
                 conn.execute("DELETE FROM variants")
             for entry in incoming:
-                if entry.name in known_names and not replace:
-                    counts["skipped"] += 1
+                if entry.name in held and not replace:
+                    props = frozenset(p.value for p in entry.properties)
+                    if props in held[entry.name]:
+                        counts["skipped"] += 1
+                        continue
+                    entry = _with_variant(entry, self._next_variant(conn, entry.name))
+                    held[entry.name].append(props)
+                    counts["added"] += 1
+                    self._insert(conn, entry, now)
                     continue
                 counts["updated" if (entry.name, entry.variant) in existing else "added"] += 1
                 self._insert(conn, entry, now)
@@ -323,6 +333,10 @@ class KnowledgeBase:
             yield
         except sqlite3.Error as e:
             raise ProbeplanError(f"cannot {doing} knowledge base {self.path}: {e}") from None
+
+
+def _with_variant(entry: Entry, variant: int) -> Entry:
+    return replace(entry, variant=variant)
 
 
 def parse_export(data: Any) -> list[Entry]:
