@@ -1,0 +1,189 @@
+"""The probe's motions: commanded end-effector poses over time, phase by phase.
+
+Everything here is geometry and timing from what the robot knows, the perceived target (footprint,
+height, long side) and the world configuration; nothing reads the simulator. The station plays these plans.
+
+- bend: both ends grasped; one end swept along a circular arc toward the other while its wrist turns;
+- fold: both edges grasped; one edge carried over the object onto the other, turning about the middle;
+- push: a pad pressed down on the centre of the top, to a depth set as a fraction of the measured height.
+
+Recover reverses the deforming motion (part of the way for bend and fold), release lets go and lifts the
+end effectors back to where they were parked.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..model import ProbeAction
+from .base import ProbeTarget
+
+
+@dataclass
+class Pose:
+    """Commanded end-effector pose: position (world) and wrist yaw and pitch (rad)."""
+
+    pos: np.ndarray
+    yaw: float = 0.0
+    pitch: float = 0.0
+
+
+def smooth(s: float) -> float:
+    s = min(max(s, 0.0), 1.0)
+    return s * s * (3 - 2 * s)
+
+
+def lerp(a: Pose, b: Pose, s: float) -> Pose:
+    s = smooth(s)
+    return Pose(a.pos + (b.pos - a.pos) * s, a.yaw + (b.yaw - a.yaw) * s, a.pitch + (b.pitch - a.pitch) * s)
+
+
+@dataclass
+class Segment:
+    """One phase of the motion: a duration, a pose function per end effector, and what happens at its start."""
+
+    phase: str
+    duration: float
+    poses: Callable[[float], dict[str, Pose]]     # progress in [0, 1] → commanded poses
+    on_start: Callable[[], None] | None = None
+
+
+@dataclass
+class Plan:
+    segments: list[Segment]
+    acting: str                                   # the end effector whose sensing is reported
+    deform_travel: float                          # length of the commanded deforming motion, m
+    force_limit: float | None = None              # N: the deforming motion stops where the acting arm feels this
+
+
+@dataclass
+class GraspLayout:
+    """Where the grippers close (or the pad starts) and where the end effectors are parked."""
+
+    grasp_points: dict[str, np.ndarray]
+    homes: dict[str, np.ndarray]
+    roles: dict[str, str]                         # end effector → "holding" or "moving"
+
+
+def grasp_layout(action: ProbeAction, target: ProbeTarget, cfg: dict, table_h: float) -> GraspLayout:
+    """Grasp points and parking poses from the *perceived* size (the target), never from the object's spec."""
+    ee_cfg, act = cfg["end_effector"], cfg["actions"]
+    # The robot squares the object's long side with the station's x axis, so it acts along the oriented
+    # length: the world-axis extent of an object lying at an angle is not its length.
+    length = target.long_side if action is not ProbeAction.PUSH else 0.0
+    height = max(target.height, 0.001)
+    inset = act["grasp_inset"] * length
+    top = table_h + height
+    off = np.array(ee_cfg["home_offset"], float)
+    spread = ee_cfg["park_spread"]
+    grasp_points: dict[str, np.ndarray] = {}
+    # ee_a pushes, or holds one end while ee_b moves the other
+    roles = ({"ee_a": "moving", "ee_b": "moving"} if action is ProbeAction.PUSH
+             else {"ee_a": "holding", "ee_b": "moving"})
+    if action is ProbeAction.PUSH:
+        grasp_points["ee_a"] = np.array([0.0, 0.0, top + act["push"]["clearance"]])
+        homes = {"ee_a": np.array([0.0, 0.0, top]) + np.array(ee_cfg["push_park"], float),
+                 "ee_b": np.array([target.long_side / 2 + spread + 0.04, 0.0, top]) + off}
+    else:
+        grasp_points["ee_a"] = np.array([-length / 2 + inset, 0.0, top])
+        grasp_points["ee_b"] = np.array([length / 2 - inset, 0.0, top])
+        homes = {ee: p + off + np.array([spread * (-1 if ee == "ee_a" else 1), 0, 0])
+                 for ee, p in grasp_points.items()}
+    return GraspLayout(grasp_points, homes, roles)
+
+
+def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], grasp_points: dict[str, np.ndarray],
+                target: ProbeTarget, stopped: Callable[[], Pose | None], close_grippers: Callable[[], None],
+                open_grippers: Callable[[], None]) -> Plan:
+    """The probe's motion, phase by phase, for the end effectors parked at ``parked``.
+
+    ``stopped`` tells where a force-limited push stopped, once it has (the push holds and recovers from
+    there); ``close_grippers`` and ``open_grippers`` are called at the start of deform and of release.
+    """
+    act = cfg["actions"]
+    homes = {ee: Pose(h.copy()) for ee, h in parked.items()}
+    pre = {ee: Pose(p + np.array([0, 0, 0.03])) for ee, p in grasp_points.items()}
+    at = {ee: Pose(p.copy()) for ee, p in grasp_points.items()}
+    still = lambda poses: (lambda s: dict(poses))  # noqa: E731
+
+    def approach(s: float) -> dict[str, Pose]:
+        out = dict(homes)
+        for ee in at:
+            out[ee] = lerp(homes[ee], pre[ee], s / 0.6) if s < 0.6 else lerp(pre[ee], at[ee], (s - 0.6) / 0.4)
+        return out
+
+    if action is ProbeAction.PUSH:
+        p = act["push"]
+        depth = p["depth_fraction"] * target.height
+        start = at["ee_a"]
+        low = Pose(start.pos - np.array([0, 0, p["clearance"] + depth]))
+        # Force-limited: once the pad feels the limit it goes no deeper (the station records where), holds
+        # there, and recovers from there.
+        deform = lambda s: {**homes, "ee_a": stopped() or lerp(start, low, s)}  # noqa: E731
+        recover = lambda s: {**homes, "ee_a": lerp(stopped() or low, start, s)}  # noqa: E731
+        travel = float(depth)  # what counts is how far below the top the pad is told to go
+        acting = "ee_a"
+        force_limit = float(p["force_limit"])
+    elif action is ProbeAction.BEND:
+        b = act["bend"]
+        phi_max = math.radians(b["angle"])
+        a_pos, b_pos = at["ee_a"].pos, at["ee_b"].pos
+        chord = float(np.linalg.norm(b_pos - a_pos))
+
+        def arc(phi: float) -> Pose:
+            # the grasped end moves as the end of a circular arc of fixed length starting at the other grasp
+            if phi < 1e-6:
+                return Pose(b_pos.copy())
+            r = chord / phi
+            return Pose(a_pos + np.array([r * math.sin(phi), r * (1 - math.cos(phi)), 0.0]), yaw=phi)
+
+        deform = lambda s: {"ee_a": at["ee_a"], "ee_b": arc(smooth(s) * phi_max)}  # noqa: E731
+        back_to = phi_max * (1 - b["recover_fraction"])
+        recover = lambda s: {"ee_a": at["ee_a"], "ee_b": arc(phi_max + (back_to - phi_max) * smooth(s))}  # noqa: E731
+        travel = float(np.linalg.norm(arc(phi_max).pos - b_pos))
+        acting = "ee_b"
+        force_limit = None
+    else:
+        fo = act["fold"]
+        th_max, th_back = math.radians(fo["angle"]), math.radians(fo["recover_to"])
+        a_pos, b_pos = at["ee_a"].pos, at["ee_b"].pos
+        xc = (a_pos[0] + b_pos[0]) / 2
+        r = b_pos[0] - xc
+        z0 = b_pos[2] + fo["clearance"]
+
+        def over(th: float) -> Pose:
+            # the grasped edge turns about the fold line in the middle, lifting and flipping with the wrist
+            return Pose(np.array([xc + r * math.cos(th), b_pos[1], z0 + r * math.sin(th) - fo["clearance"] * math.cos(th)]),
+                        pitch=th)
+
+        deform = lambda s: {"ee_a": at["ee_a"], "ee_b": over(smooth(s) * th_max)}  # noqa: E731
+        recover = lambda s: {"ee_a": at["ee_a"], "ee_b": over(th_max + (th_back - th_max) * smooth(s))}  # noqa: E731
+        travel = float(np.linalg.norm(over(th_max).pos - b_pos))
+        acting = "ee_b"
+        force_limit = None
+
+    # Letting go starts exactly where recover left every end effector: any other pose would make the
+    # arm jump there first (for push, back down onto the object it has just left).
+    recovered = recover(1.0)
+    held = {ee: recovered[ee] for ee in at}
+    lifted = {ee: Pose(p.pos + np.array([0, 0, 0.05]), p.yaw, p.pitch) for ee, p in held.items()}
+
+    def release(s: float) -> dict[str, Pose]:
+        out = dict(homes)
+        for ee in held:
+            out[ee] = lerp(held[ee], lifted[ee], s / 0.4) if s < 0.4 else lerp(lifted[ee], homes[ee], (s - 0.4) / 0.6)
+        return out
+
+    return Plan([
+        Segment("settle", act["settle"], still(homes)),
+        Segment("approach", act["approach"], approach),
+        Segment("deform", act["deform"], deform, on_start=close_grippers),
+        Segment("hold", act["hold"], lambda s: deform(1.0)),   # where deform ended (or stopped)
+        Segment("recover", act["recover"], recover),
+        Segment("release", act["release"], release, on_start=open_grippers),
+        Segment("settle_after", act["final_settle"], still(homes)),
+    ], acting=acting, deform_travel=travel, force_limit=force_limit)
