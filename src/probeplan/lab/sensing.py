@@ -12,8 +12,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..model import ProbeAction
+from ..segmentation import components, difference
 from .base import CameraModel, ProbeRecord, SensingSeries
 
+#: The fewest pixels of the top view that count as the object when locating it at the station.
+LOCATE_MIN_PX = 50
 #: The extra channels of a probe's sensing series, besides time, the acting end effector's position and force.
 EXTRA_CHANNELS = ("cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "grippers_closed")
 
@@ -57,21 +60,11 @@ def locate_on_table(top: np.ndarray, empty: np.ndarray, camera: CameraModel, pla
     The robot put the object down only roughly centred; it looks before it grasps, as a real robot
     would, so the fingers close on a thin rod even when it lies a centimetre off.
     """
-    import cv2
-
-    a, b = top.astype(np.int32), empty.astype(np.int32)
-    differs = np.abs(a - b).sum(axis=2) > 30
-    # a shadow on the table is darker with the same chromaticity; it is not the object
-    ca, cb = a / (a.sum(axis=2, keepdims=True) + 1e-6), b / (b.sum(axis=2, keepdims=True) + 1e-6)
-    shadow = (a.sum(axis=2) < b.sum(axis=2)) & (np.abs(ca - cb).sum(axis=2) < 0.045)
-    mask = (differs & ~shadow).astype(np.uint8)
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-    if n < 2:
+    # the same foreground test perception uses on the scene's views: a shadow only scales the table
+    parts = components(difference(top, empty).foreground(), LOCATE_MIN_PX)
+    if not parts:
         return None
-    k = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    if stats[k, cv2.CC_STAT_AREA] < 50:
-        return None
-    vs, us = np.nonzero(labels == k)
+    vs, us = np.nonzero(parts[0])
     pts = camera.pixels_to_plane(np.column_stack([us + 0.5, vs + 0.5]), plane_z)
     centre = (pts[:, :2].min(axis=0) + pts[:, :2].max(axis=0)) / 2
     # an estimate far from where the object was put down is a bad picture, not the object
