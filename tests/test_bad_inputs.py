@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -35,7 +36,8 @@ def files(tmp_path):
 CASES = [
     (["plan", "--scene", "{binary}"], "not UTF-8"),
     (["plan", "--scene", "{nul}"], "binary file"),
-    (["plan", "--scene", "{deep_yaml}"], "nested too deeply"),
+    # libyaml's parser stops a deep document itself, PyYAML's pure-Python one by running out of recursion
+    (["plan", "--scene", "{deep_yaml}"], re.compile(r"nested too deeply|exceeded maximum nesting depth")),
     (["plan", "--instance", "15", "--out", "/proc/probeplan-out"], "/proc is not a place"),
     (["plan", "--instance", "15", "--out", "/sys/kernel/probeplan"], "/sys is not a place"),
     (["run", "--instance", "15", "--out", "/proc/self/probeplan"], "/proc is not a place"),
@@ -66,7 +68,8 @@ def test_bad_input_is_one_line_and_exit_2(cli, files, args, message):
     code, out, err = cli(*[a.format(**files) for a in args])
     assert code == 2 and out == ""
     assert err.startswith("probeplan: error: ") and err.count("\n") == 1, err
-    assert message in err and "Traceback" not in err and "╭" not in err
+    assert (message.search(err) if isinstance(message, re.Pattern) else message in err), err
+    assert "Traceback" not in err and "╭" not in err
     assert not (files["tmp"] / "o").exists()       # checked before any work started
 
 

@@ -17,7 +17,9 @@ from .model import DEFAULT_INSTRUCTION, ProbeplanError, Property, SceneObject, T
 
 
 def _load(name: str) -> dict:
-    return yaml.safe_load(resources.files("probeplan.data.paper").joinpath(name).read_text())
+    # libyaml's parser where PyYAML has it, as probeplan.fileio.load_yaml does (same values, faster)
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(resources.files("probeplan.data.paper").joinpath(name).read_text(), Loader=loader)
 
 
 @dataclass(frozen=True)

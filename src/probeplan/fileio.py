@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 
 #: Pseudo file systems no output may go to (``--out /proc/...`` would only ever fail, half-way through a run).
@@ -55,3 +56,16 @@ def write_atomically(path: Path | str, text: str) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def load_yaml(text: str) -> Any:
+    """``yaml.safe_load``, through libyaml's C parser when PyYAML has it.
+
+    The same safe constructors and resolvers build the same values; only the parsing is done in C, which
+    is several times faster on the bundled configuration files every command reads. Bad YAML raises
+    ``yaml.YAMLError`` as before.
+    """
+    import yaml
+
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(text, Loader=loader)  # noqa: S506 (a safe loader)

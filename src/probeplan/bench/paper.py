@@ -5,12 +5,12 @@ from __future__ import annotations
 from functools import lru_cache
 from importlib import resources
 
-import yaml
+from ..fileio import load_yaml
 
 
 @lru_cache
 def paper_results() -> dict:
-    return yaml.safe_load(resources.files(__package__).joinpath("paper_results.yaml").read_text())
+    return load_yaml(resources.files(__package__).joinpath("paper_results.yaml").read_text())
 
 
 def paper(section: str) -> dict:

@@ -34,6 +34,7 @@ from .paper import paper
 from .plots import grouped_bars
 from .scoring import index_order, pct
 from .trial import Trial
+from ..fileio import load_yaml
 
 LOOKALIKE_CASES = ("5", "A", "B", "7", "C")
 #: The look-alikes themselves, made for this lab: they look like objects 5 and 7 but behave otherwise.
@@ -59,7 +60,7 @@ def user_truth(directory: str | Path) -> dict[str, Property]:
     if not path.exists():
         return {}
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        data = load_yaml(path.read_text()) or {}
     except yaml.YAMLError as e:
         raise ProbeplanError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
     data = data.get("labels", data) if isinstance(data, dict) else data

@@ -25,6 +25,7 @@ from typing import Any
 import yaml
 
 from ..model import DEFAULT_INSTRUCTION, ObjectName, ProbeplanError, Property, SceneObject, Task
+from ..fileio import load_yaml
 
 _OBJECT_KEYS = {"name", "properties"}
 
@@ -82,7 +83,7 @@ def load_task(path: Path) -> Task:
     if "\x00" in text:
         raise ProbeplanError(f"cannot read task file {path}: it is a binary file, not YAML or JSON text")
     try:
-        data = json.loads(text) if str(path).endswith(".json") else yaml.safe_load(text)
+        data = json.loads(text) if str(path).endswith(".json") else load_yaml(text)
     except RecursionError:
         raise ProbeplanError(f"task file {path} is nested too deeply") from None
     except (json.JSONDecodeError, yaml.YAMLError) as e:

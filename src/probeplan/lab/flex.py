@@ -28,9 +28,9 @@ from importlib import resources
 from typing import Any
 
 import numpy as np
-import yaml
 
 from .spec import FLEX_SHAPES, ObjectSpec
+from ..fileio import load_yaml
 
 #: The flex shapes that are 2D shells; the rest of ``FLEX_SHAPES`` are solids.
 FLEX_SHELLS = ("sheet", "disc")
@@ -38,7 +38,7 @@ FLEX_SHELLS = ("sheet", "disc")
 
 @lru_cache
 def _settings() -> dict[str, Any]:
-    return yaml.safe_load(resources.files("probeplan.lab").joinpath("flex.yaml").read_text())
+    return load_yaml(resources.files("probeplan.lab").joinpath("flex.yaml").read_text())
 
 
 @dataclass

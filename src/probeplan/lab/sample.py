@@ -41,6 +41,7 @@ import yaml
 
 from ..model import ProbeplanError
 from .spec import ObjectSpec, parse_spec
+from ..fileio import load_yaml
 
 CLASSES = ("rigid", "bendable", "foldable", "compressible", "plastic")
 PREDICATE = {c: f"is_{c}" for c in CLASSES}
@@ -55,7 +56,7 @@ SHAPE_DIM = {"rod": 1, "sheet": 2, "disc": 2, "box": 3, "cylinder": 3, "cone": 3
 @lru_cache
 def materials_table() -> dict[str, Any]:
     """The materials table (``lab/materials.yaml``), validated."""
-    data = yaml.safe_load(resources.files("probeplan.lab").joinpath("materials.yaml").read_text())
+    data = load_yaml(resources.files("probeplan.lab").joinpath("materials.yaml").read_text())
     for name, m in data["materials"].items():
         if m["class"] not in CLASSES:
             raise ValueError(f"materials.yaml: {name}: unknown class {m['class']!r}")

@@ -27,6 +27,7 @@ from typing import Any
 import yaml
 
 from ..model import Dimension, ProbeplanError
+from ..fileio import load_yaml
 
 #: Shape kind → (required size fields, optional size fields).
 SHAPE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
@@ -299,7 +300,7 @@ def read_yaml(path: Path | str, what: str):
     if not path.is_file():
         raise ProbeplanError(f"{what} not found: {path}")
     try:
-        return yaml.safe_load(path.read_text())
+        return load_yaml(path.read_text())
     except yaml.YAMLError as e:
         raise ProbeplanError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
 

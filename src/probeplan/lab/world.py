@@ -10,9 +10,9 @@ from importlib import resources
 from typing import Any
 
 import numpy as np
-import yaml
 
 from .base import CameraModel
+from ..fileio import load_yaml
 
 
 def world_config() -> dict[str, Any]:
@@ -22,7 +22,7 @@ def world_config() -> dict[str, Any]:
 
 @lru_cache
 def _cached_world() -> dict[str, Any]:
-    return yaml.safe_load(resources.files("probeplan.lab").joinpath("world.yaml").read_text())
+    return load_yaml(resources.files("probeplan.lab").joinpath("world.yaml").read_text())
 
 
 def rng_for(seed: int, stream: str) -> np.random.Generator:

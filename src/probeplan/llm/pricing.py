@@ -13,6 +13,7 @@ from importlib import resources
 from pathlib import Path
 
 from ..model import ProbeplanError
+from ..fileio import load_yaml
 
 #: The environment variable naming a user's price file.
 PRICES_ENV = "PROBEPLAN_PRICES"
@@ -61,7 +62,7 @@ def _read(text: str, where: str) -> tuple[dict[str, Price], dict]:
     import yaml
 
     try:
-        data = yaml.safe_load(text)
+        data = load_yaml(text)
     except yaml.YAMLError as e:
         raise ProbeplanError(f"price table {where} is not YAML: {str(e).splitlines()[0]}") from None
     if not isinstance(data, dict) or not isinstance(data.get("models"), dict):

@@ -12,9 +12,9 @@ import string
 from functools import lru_cache
 from importlib import resources
 
-import yaml
 
 from ..model import ProbeplanError
+from ..fileio import load_yaml
 
 #: The prompt set in use; cassettes record it so a replay can tell which prompts produced its answers.
 PROMPT_VERSION = "v1"
@@ -60,4 +60,4 @@ def render(name: str, version: str = PROMPT_VERSION, /, **fields: object) -> str
 def definitions(version: str = PROMPT_VERSION) -> dict:
     """The definitions D (dimensions, shapes, irreversibility note, primitives) of the prompt set."""
     path = _prompt_dir().joinpath(f"definitions.{version}.yaml")
-    return yaml.safe_load(path.read_text(encoding="utf-8"))
+    return load_yaml(path.read_text(encoding="utf-8"))

@@ -13,6 +13,7 @@ import numpy as np
 import yaml
 
 from ...model import ProbeplanError
+from ...fileio import load_yaml
 
 TRANSPARENT = "transparent"
 
@@ -37,7 +38,7 @@ class Palette:
                 else resources.files("probeplan.data").joinpath("palette.yaml").read_text())
         where = str(path or "palette.yaml")
         try:
-            data = yaml.safe_load(text)
+            data = load_yaml(text)
             names, refs = [], []
             for name, samples in data["colors"].items():
                 if not re.fullmatch(r"[a-z]+", str(name)):

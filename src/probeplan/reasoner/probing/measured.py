@@ -31,6 +31,7 @@ from ...lab.base import ProbeFailed, ProbeRecord
 from ...model import ELASTIC_PROPERTY, Dimension, ObjectName, ProbeplanError, Property
 from .base import ProbeDecision, Prober
 from .features import measure
+from ...fileio import load_yaml
 
 THRESHOLDS_FILE = "thresholds.yaml"
 BUNDLED = f"probeplan/reasoner/probing/{THRESHOLDS_FILE}"
@@ -70,7 +71,7 @@ class Thresholds:
                 raise ProbeplanError(f"thresholds file not found: {p}")
             text, where = p.read_text(), str(p)
         try:
-            data = yaml.safe_load(text)
+            data = load_yaml(text)
         except yaml.YAMLError as e:
             raise ProbeplanError(f"{where}: not valid YAML ({str(e).splitlines()[0]})") from None
         if not isinstance(data, dict) or not isinstance(data.get("thresholds"), dict):
