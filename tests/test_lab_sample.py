@@ -134,7 +134,7 @@ def test_every_bundled_spec_lies_inside_the_range():
 
 @pytest.mark.parametrize("geometry, material, field, bound", [
     ({"shape": "rod", "length": 0.55, "diameter": 0.01}, {}, "geometry.length", "0.4 m"),
-    ({"shape": "rod", "length": 0.2, "diameter": 0.0002}, {"mass": 1e-4}, "geometry.diameter", "0.0005 m"),
+    ({"shape": "rod", "length": 0.2, "diameter": 0.001}, {"mass": 2e-4}, "geometry.diameter", "0.002 m"),
     ({"shape": "rod", "length": 0.06, "diameter": 0.02}, {}, "geometry.length", "diameters"),
     ({"shape": "sheet", "length": 0.2, "width": 0.2, "thickness": 2e-6}, {"mass": 2e-4}, "geometry.thickness", "1e-05 m"),
     ({"shape": "disc", "diameter": 0.05, "thickness": 0.015}, {"mass": 0.03}, "geometry.thickness", "smaller side"),
@@ -145,7 +145,7 @@ def test_every_bundled_spec_lies_inside_the_range():
     ({"shape": "sphere", "radius": 0.03}, {"damping": 1.5}, "material.damping", "0.2 s"),
     ({"shape": "sphere", "radius": 0.03}, {"mass": 20.0}, "material.mass", "kg/m^3"),
     # a springy nylon line would snap back through the table when let go
-    ({"shape": "rod", "length": 0.2, "diameter": 0.0009}, {"young_modulus": 3e9, "mass": 1.4e-4},
+    ({"shape": "rod", "length": 0.2, "diameter": 0.0025}, {"young_modulus": 3e9, "mass": 1.1e-3},
      "material.young_modulus", "snap back"),
 ])
 def test_a_spec_outside_the_range_is_refused_naming_the_spec_field_and_range(geometry, material, field, bound):
@@ -189,3 +189,18 @@ def test_bench_lab_times_a_generated_set_and_names_failed_probes(cli, tmp_path):
     assert sorted(p["per_class"]) == sorted(f"is_{c}" for c in CLASSES)
     assert all(v["count"] == 1 for v in p["per_class"].values())
     assert p["meets_target"] is False
+
+
+def test_a_spec_painted_like_the_robot_is_refused_and_the_table_has_no_such_colour():
+    from probeplan.lab.ranges import colour_too_close_to_robot
+
+    spec = parse_spec({"geometry": {"shape": "box", "size": [0.05, 0.05, 0.05]},
+                       "appearance": {"rgba": [0.2, 0.55, 0.85, 1]},        # hue 208°: taken for the robot's cyan
+                       "material": {"young_modulus": 1e4, "mass": 0.004}}, "blue.yaml", "blue")
+    with pytest.raises(UnsupportedSpec) as e:
+        check_supported(spec)
+    assert str(e.value).startswith("blue.yaml: field 'appearance.rgba'") and "\n" not in str(e.value)
+    # a deep blue (the paper's hard cylinder), a white, a pale grey-blue are fine
+    for rgba in ([0.1, 0.25, 0.8, 1], [0.95, 0.95, 0.93, 1], [0.85, 0.9, 0.95, 0.55]):
+        assert not colour_too_close_to_robot(rgba)
+    assert not any(colour_too_close_to_robot(c) for m in materials_table()["materials"].values() for c in m["colours"])

@@ -174,7 +174,7 @@ materials:
     source: rubber
     shapes:
       rod: {diameter: [0.004, 0.016]}
-    colours: [[0.95, 0.45, 0.10, 1], [0.90, 0.30, 0.50, 1], [0.92, 0.92, 0.88, 1], [0.20, 0.55, 0.85, 1]]
+    colours: [[0.95, 0.45, 0.10, 1], [0.90, 0.30, 0.50, 1], [0.92, 0.92, 0.88, 1], [0.20, 0.35, 0.85, 1]]
   polyurethane_elastomer:
     class: bendable
     description: polyurethane cord (soft elastomer)
@@ -253,7 +253,7 @@ materials:
     shapes:
       sheet: {thickness: [0.0008, 0.003]}
       disc: {thickness: [0.0008, 0.003]}
-    colours: [[0.80, 0.12, 0.12, 1], [0.20, 0.55, 0.85, 1], [0.95, 0.55, 0.70, 1], [0.40, 0.70, 0.35, 1]]
+    colours: [[0.80, 0.12, 0.12, 1], [0.20, 0.35, 0.85, 1], [0.95, 0.55, 0.70, 1], [0.40, 0.70, 0.35, 1]]
   latex_sheet:
     class: foldable
     description: latex (natural rubber) sheet
@@ -282,7 +282,7 @@ materials:
       cylinder: {}
       sphere: {}
       cone: {}
-    colours: [[0.92, 0.92, 0.86, 1], [0.96, 0.84, 0.12, 1], [0.35, 0.60, 0.90, 1], [0.95, 0.55, 0.65, 1]]
+    colours: [[0.92, 0.92, 0.86, 1], [0.96, 0.84, 0.12, 1], [0.35, 0.45, 0.90, 1], [0.95, 0.55, 0.65, 1]]
   kitchen_sponge:
     class: compressible
     description: kitchen sponge (wet cellulose or PU sponge)
@@ -308,7 +308,7 @@ materials:
     shapes:
       box: {}
       cylinder: {}
-    colours: [[0.95, 0.95, 0.90, 1], [0.55, 0.75, 0.95, 1], [0.70, 0.60, 0.85, 1]]
+    colours: [[0.95, 0.95, 0.90, 1], [0.60, 0.65, 0.95, 1], [0.70, 0.60, 0.85, 1]]
   latex_foam:
     class: compressible
     description: latex foam rubber
@@ -349,7 +349,7 @@ materials:
     shapes:
       sheet: {thickness: [0.0001, 0.0003]}
       disc: {thickness: [0.0001, 0.0003]}
-      rod: {diameter: [0.0015, 0.004]}
+      rod: {diameter: [0.002, 0.004]}
     colours: [[0.78, 0.79, 0.82, 1], [0.50, 0.20, 0.70, 1], [0.15, 0.55, 0.25, 1], [0.85, 0.65, 0.15, 1]]
   copper:
     class: plastic
@@ -361,7 +361,7 @@ materials:
     poisson: 0.34
     source: asm
     shapes:
-      rod: {diameter: [0.001, 0.003]}
+      rod: {diameter: [0.002, 0.003]}
       sheet: {thickness: [0.00005, 0.0002]}
     colours: [[0.85, 0.50, 0.30, 1], [0.75, 0.42, 0.25, 1]]
   lead:

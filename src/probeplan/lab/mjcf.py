@@ -42,6 +42,11 @@ CONTACT_SOLREF = "0.004 1"
 #: Flex contacts: the flex's vertices or nodes are light, and MuJoCo's soft contacts scale with the mass they move,
 #: so a near-rigid impedance keeps a pad pressing with arm-sized force from sinking into a soft flex.
 FLEX_SOLIMP = "0.95 0.99 0.001"
+#: Contacts of an object at the probing station. MuJoCo's default impedance (0.9 rising to 0.95 over 1 mm) lets a
+#: contact sink by about (1 - d) · a · timeconst², where a is the load over the mass it moves: a 30 g oak sphere
+#: pressed by the pad's 22 N sank 1.3 mm into the table and the pad 1.7 mm into it, which the push read as a 8 %
+#: indentation of a rigid ball. Near-rigid impedance (0.99 past 1 mm, as for flex contacts) cuts that fivefold.
+STATION_SOLIMP = "0.99 0.999 0.001"
 #: A grasp is a weld; the objects' pieces are light, so it needs a short time constant to carry arm-sized loads.
 GRASP_SOLREF = "0.002 1"
 
@@ -113,11 +118,11 @@ def _bin(x: Xml, cfg: dict, table_h: float) -> None:
     x.bodies.append(f'<body name="bin" pos="{f(cx, cy, table_h)}">{geoms}</body>')
 
 
-def _geom_xml(g: GeomPart, name: str, mesh_name: str, mat: str, mass: float, friction: float) -> str:
+def _geom_xml(g: GeomPart, name: str, mesh_name: str, mat: str, mass: float, friction: float, solimp: str = "") -> str:
     col = f'contype="{OBJ_CONTYPE}" conaffinity="{OBJ_CONAFFINITY}"' if g.role != "visual" else 'contype="0" conaffinity="0"'
     group = GROUP_HIDDEN if g.role == "collision" else GROUP_OBJECT
     common = (f'name="{name}" material="{mat}" mass="{mass:.6g}" friction="{friction:.6g} 0.005 0.0001" '
-              f'{col} group="{group}" condim="4" solref="{CONTACT_SOLREF}"')
+              f'{col} group="{group}" condim="4" solref="{CONTACT_SOLREF}"' + (f' solimp="{solimp}" solmix="1000"' if solimp else ""))
     if g.type == "mesh":
         return f'<geom type="mesh" mesh="{mesh_name}" pos="{f(g.pos)}" {common}/>'
     if g.fromto is not None:
@@ -129,8 +134,11 @@ def yaw_quat(yaw: float) -> tuple[float, float, float, float]:
     return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
 
 
-def add_object(x: Xml, spec: ObjectSpec, model: ObjectModel, prefix: str, pos, yaw: float, free: bool) -> list[str]:
-    """Add an object's bodies (a nested chain) and return their names, first to last."""
+def add_object(x: Xml, spec: ObjectSpec, model: ObjectModel, prefix: str, pos, yaw: float, free: bool,
+               solimp: str = "") -> list[str]:
+    """Add an object's bodies (a nested chain) and return their names, first to last.
+
+    ``solimp`` (optional) sets the impedance of the object's contacts (MuJoCo's default when empty)."""
     mat = f"{prefix}_mat"
     a = spec.appearance
     x.assets.append(f'<material name="{mat}" rgba="{f(a.rgba)}" specular="{a.specular:.6g}" '
@@ -146,7 +154,7 @@ def add_object(x: Xml, spec: ObjectSpec, model: ObjectModel, prefix: str, pos, y
             if g.type == "mesh":
                 x.assets.append(f'<mesh name="{mesh}" vertex="{f(g.vertices)}"/>')
             gmass = body.mass / len(massive) if g.role != "collision" else 0.0
-            geoms.append(_geom_xml(g, f"{prefix}_g{i}_{k}", mesh, mat, gmass, spec.material.friction))
+            geoms.append(_geom_xml(g, f"{prefix}_g{i}_{k}", mesh, mat, gmass, spec.material.friction, solimp))
         bpos = np.array(body.pos, float)
         if i == 0:
             attrs = f'pos="{f(np.asarray(pos) + _rotz(yaw) @ bpos)}" quat="{f(yaw_quat(yaw))}"'
@@ -305,7 +313,7 @@ def station_xml(cfg: dict, spec: ObjectSpec, model: ObjectModel | FlexModel, cam
     if isinstance(model, FlexModel):
         names = add_flex_object(x, spec, model, "obj", (dx, dy, t["height"]), yaw)
     else:
-        names = add_object(x, spec, model, "obj", (dx, dy, t["height"]), yaw, free=True)
+        names = add_object(x, spec, model, "obj", (dx, dy, t["height"]), yaw, free=True, solimp=STATION_SOLIMP)
     for ee, home in homes.items():
         _end_effector(x, ee, home, cfg, pad_collides=pad and ee == "ee_a", role=roles[ee], side_grasp=ee in side_grasp)
     if isinstance(model, FlexModel):

@@ -19,7 +19,9 @@ from .spec import ObjectSpec
 
 #: (field, low, high, unit) per shape; a geometry field outside [low, high] is refused.
 GEOMETRY_RANGE: dict[str, tuple[tuple[str, float, float, str], ...]] = {
-    "rod": (("length", 0.03, 0.40, "m"), ("diameter", 0.0005, 0.03, "m")),
+    # a rod under 2 mm is under one pixel wide in the scene's top camera (about 2 mm per pixel at the table):
+    # perception does not find a 1 mm wire at all
+    "rod": (("length", 0.03, 0.40, "m"), ("diameter", 0.002, 0.03, "m")),
     "sheet": (("length", 0.03, 0.40, "m"), ("width", 0.02, 0.40, "m"), ("thickness", 1.0e-5, 0.02, "m")),
     "disc": (("diameter", 0.03, 0.40, "m"), ("thickness", 1.0e-5, 0.02, "m")),
     "box": (("size", 0.01, 0.20, "m"),),
@@ -40,6 +42,11 @@ MATERIAL_RANGE = (
     ("friction", 0.1, 2.0, ""),
 )
 DENSITY_RANGE = (5.0, 20000.0)
+#: The robot is painted one colour that no object may have (perception and the prober leave its pixels out): a
+#: saturated object colour at most this many degrees of hue from the robot's paint is refused. Lit and shaded, a
+#: blue of hue 208-213° was masked out as the robot at the station (the robot's band there is 168-205°).
+ROBOT_HUE_CLEARANCE = 28.0
+MIN_SATURATION_NEAR_ROBOT = 0.3
 
 
 #: An elastic rod let go from the bend snaps back at most this many of its own radii per time step: a springy, thin,
@@ -112,6 +119,7 @@ def check_supported(spec: ObjectSpec) -> None:
         v = getattr(m, fld)
         if not lo <= v <= hi:
             raise _refuse(spec, f"material.{fld}", v, lo, hi, unit)
+    _check_colour(spec)
     if g.shape == "rod" and not m.rigid:
         _check_snap(spec)
     rho = m.mass / volume(spec)
@@ -119,6 +127,39 @@ def check_supported(spec: ObjectSpec) -> None:
         raise UnsupportedSpec(f"{spec.source or spec.name}: field 'material.mass' = {m.mass:g} kg gives a density of "
                               f"{rho:.4g} kg/m^3, outside the lab's supported range {DENSITY_RANGE[0]:g} to "
                               f"{DENSITY_RANGE[1]:g} kg/m^3 (docs/lab.md)")
+
+
+def _hue_saturation(rgb) -> tuple[float, float]:
+    import colorsys
+
+    h, sat, _ = colorsys.rgb_to_hsv(*(min(max(float(c), 0.0), 1.0) for c in rgb[:3]))
+    return h * 360.0, sat
+
+
+def robot_hue() -> float:
+    """The hue of the robot's paint (``world.yaml``: ``end_effector.rgba``), degrees."""
+    from .world import world_config
+
+    return _hue_saturation(world_config()["end_effector"]["rgba"])[0]
+
+
+def colour_too_close_to_robot(rgba) -> bool:
+    """Whether an object of this colour would be taken for the robot (saturated, hue near the robot's paint)."""
+    h, sat = _hue_saturation(rgba)
+    gap = abs((h - robot_hue() + 180.0) % 360.0 - 180.0)
+    return sat >= MIN_SATURATION_NEAR_ROBOT and gap <= ROBOT_HUE_CLEARANCE
+
+
+def _check_colour(spec: ObjectSpec) -> None:
+    rgba = spec.appearance.rgba
+    if colour_too_close_to_robot(rgba):
+        h, _ = _hue_saturation(rgba)
+        ref = robot_hue()
+        raise UnsupportedSpec(f"{spec.source or spec.name}: field 'appearance.rgba' has hue {h:.0f} deg, within "
+                              f"{ROBOT_HUE_CLEARANCE:g} deg of the robot's own paint (hue {ref:.0f} deg), which the "
+                              f"cameras leave out as the robot; the lab's supported range is saturation under "
+                              f"{MIN_SATURATION_NEAR_ROBOT:g} or hue outside {ref - ROBOT_HUE_CLEARANCE:.0f}-"
+                              f"{ref + ROBOT_HUE_CLEARANCE:.0f} deg (docs/lab.md)")
 
 
 def _check_snap(spec: ObjectSpec) -> None:

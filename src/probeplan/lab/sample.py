@@ -55,12 +55,17 @@ SHAPE_DIM = {"rod": 1, "sheet": 2, "disc": 2, "box": 3, "cylinder": 3, "cone": 3
 @lru_cache
 def materials_table() -> dict[str, Any]:
     """The materials table (``lab/materials.yaml``), validated."""
+    from .ranges import colour_too_close_to_robot
+
     data = yaml.safe_load(resources.files("probeplan.lab").joinpath("materials.yaml").read_text())
     for name, m in data["materials"].items():
         if m["class"] not in CLASSES:
             raise ValueError(f"materials.yaml: {name}: unknown class {m['class']!r}")
         if m["source"] not in data["sources"]:
             raise ValueError(f"materials.yaml: {name}: unknown source {m['source']!r}")
+        for colour in m["colours"]:
+            if colour_too_close_to_robot(colour):
+                raise ValueError(f"materials.yaml: {name}: colour {colour} is too close to the robot's own paint")
         for shape in m["shapes"]:
             if shape not in SHAPE_SIZES:
                 raise ValueError(f"materials.yaml: {name}: unknown shape {shape!r}")
