@@ -217,7 +217,8 @@ def test_probe_through_the_lab_interface_acts_on_what_is_at_the_target():
                       "wall_time_s", "table_height", "frames", "strength"}
     assert rec.frames == []                  # camera frames, and only when a recording is asked for
     assert rec.strength == 1.0
-    assert set(rec.sensing.extra) <= {"cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "grippers_closed",
+    assert set(rec.sensing.extra) <= {"cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "other_x", "other_y",
+                                      "other_z", "grippers_closed",
                                       "commanded_travel"}  # the robot's own signals, no material numbers
 
 

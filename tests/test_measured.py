@@ -208,8 +208,10 @@ def test_registered_prober_decides_with_evidence(records):
     for key in ("before_area_m2", "during_area_m2", "after_area_m2", "change_during", "change_after", "residual",
                 "peak_force_n", "travel_ratio", "stiffness_n_per_m"):
         assert isinstance(m[key], float), key
-    # a fold roughly halves the footprint, and the sheet lies flat again
-    assert 0.3 < m["change_during"] < 0.7 and abs(m["change_after"]) < 0.1
+    # a fold roughly halves the footprint, and the sheet lies flat again; the hands holding its two edges came
+    # together, which is the larger change
+    assert 0.3 < m["image_change_during"] < 0.7 and abs(m["change_after"]) < 0.1
+    assert m["grasp_change"] > 0.8 and m["change_during"] == m["grasp_change"]
     assert 0.02 < m["before_area_m2"] < 0.07
     assert ev["thresholds"]["change_during"] == prober.thresholds.change
     assert [b["measure"] for b in ev["branch"]] == ["change_during", "residual"]
@@ -352,3 +354,24 @@ def test_install_writes_the_user_file_the_prober_then_reads_and_show_tells_which
     assert code == 0 and "your calibration" in out and str(user) in out and "probeplan calibrate probing" in out
     code, _, err = cli("calibrate", "probing")
     assert code == 2 and "give --out DIR (or --show)" in err
+
+
+def test_a_bend_felt_by_the_hands_counts_when_the_cameras_see_little_of_it():
+    from probeplan.reasoner.probing.features import _changes
+
+    # a short rod bent tight: the grippers hide it, so its centreline spread barely rises (0.0064 → 0.02)
+    base = {"before_spread": 0.045, "during_spread": 0.0495, "grasp_change": 0.33}
+    bent = _changes({**base, "after_spread": 0.0455}, Dimension.D1)
+    assert bent["image_change_during"] < 0.03 and bent["change_during"] == 0.33
+    # sprang back: decided bendable; kept its bend (seen whole after release): plastic, because the residual's
+    # change during is at least the threshold once the shape changed, whatever the cameras saw of it
+    assert classify(bent, Dimension.D1, T)[0] is Property.BENDABLE
+    kept = _changes({**base, "after_spread": 0.16}, Dimension.D1)
+    prop, branch = classify(kept, Dimension.D1, T)
+    assert prop is Property.PLASTIC and branch[1]["value"] == pytest.approx(kept["change_after"] / T.change, rel=1e-3)
+    # nothing felt and nothing seen: rigid; a hand that held nothing (NaN) leaves the cameras to decide
+    still = _changes({"before_spread": 0.045, "during_spread": 0.046, "after_spread": 0.045, "grasp_change": 0.001},
+                     Dimension.D1)
+    assert classify(still, Dimension.D1, T)[0] is Property.RIGID
+    blind = _changes({**base, "grasp_change": float("nan"), "after_spread": 0.0455}, Dimension.D1)
+    assert blind["change_during"] == blind["image_change_during"]

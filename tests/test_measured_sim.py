@@ -37,3 +37,39 @@ def test_property_is_decided_right(prober, index, spec, name, seed):
     # the branch the tree took is in the evidence, with the numbers it compared
     assert decision.evidence["branch"][0]["measure"] == "change_during"
     assert decision.evidence["measurements"]["change_during"] == decision.evidence["branch"][0]["value"]
+
+
+def _rod(young_modulus: float, yield_strain: float, density: float, rgba=(0.1, 0.6, 0.3, 1.0)):
+    """A short rod (12 cm, 5.6 mm): bent, most of it lies under the grippers, out of the top camera's sight."""
+    import math
+
+    from probeplan.lab.spec import parse_spec
+
+    length, d = 0.1254, 0.005639
+    doc = {"geometry": {"shape": "rod", "length": length, "diameter": d}, "appearance": {"rgba": list(rgba)},
+           "material": {"young_modulus": young_modulus, "damping": 0.03, "yield_strain": yield_strain,
+                        "mass": density * math.pi * d * d / 4 * length, "friction": 0.6}}
+    return parse_spec(doc, "short_rod.yaml", "short_rod")
+
+
+@pytest.mark.parametrize("young_modulus, yield_strain, density, truth", [
+    (4.4e6, 0.0, 1150, "is_bendable"),          # a polyurethane cord
+    (2.0e5, 0.01, 1800, "is_plastic"),          # modelling clay
+    (2.0e11, 0.002, 7850, "is_rigid"),          # a steel pin
+])
+def test_a_short_rod_bent_out_of_sight_is_decided_by_what_the_hands_felt(prober, young_modulus, yield_strain, density,
+                                                                      truth):
+    from probeplan.lab.simulator import probe_spec
+    from probeplan.model import ProbeAction
+
+    record = probe_spec(_rod(young_modulus, yield_strain, density), ProbeAction.BEND, seed=1)
+    decision = prober.decide(record, "green_1D_line")
+    m = decision.evidence["measurements"]
+    assert decision.property.value == truth, decision.evidence["summary"]
+    if truth == "is_rigid":
+        # a part that does not give way keeps the distance between the hands holding it
+        assert abs(m["grasp_change"]) < 0.01 and m["change_during"] < prober.thresholds.change
+    else:
+        # bent round so tight that the top camera sees little of it, yet the hands came together
+        assert m["grasp_change"] > 0.25 and m["change_during"] == m["grasp_change"]
+        assert m["image_change_during"] < m["grasp_change"]

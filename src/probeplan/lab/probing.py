@@ -427,7 +427,8 @@ class Station:
         dt = m.opt.timestep
         every = max(1, int(round(0.01 / dt)))           # sensing at 100 Hz
         times, pos, force, phases, extra = [], [], [], [], {k: [] for k in
-                                                            ("cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "grippers_closed")}
+                                                            ("cmd_x", "cmd_y", "cmd_z", "torque", "other_force",
+                                                             "other_x", "other_y", "other_z", "grippers_closed")}
         images: dict[str, dict[str, np.ndarray]] = {}
         background: dict[str, np.ndarray] = {}
         other = "ee_b" if plan.acting == "ee_a" else "ee_a"
@@ -469,6 +470,10 @@ class Station:
                     extra["cmd_x"].append(cmd[0]), extra["cmd_y"].append(cmd[1]), extra["cmd_z"].append(cmd[2])
                     extra["torque"].append(float(np.linalg.norm(d.actuator_force[a[3:]])))
                     extra["other_force"].append(float(np.linalg.norm(d.actuator_force[self._act[other][:3]])))
+                    # the other end effector's own position: with both grippers on an object, the robot feels
+                    # from its two hands whether the object between them changed shape
+                    op = d.xpos[self._ee_body[other]]
+                    extra["other_x"].append(op[0]), extra["other_y"].append(op[1]), extra["other_z"].append(op[2])
                     extra["grippers_closed"].append(self._grippers_closed())
                     phases.append(seg.phase)
             self._check(t)

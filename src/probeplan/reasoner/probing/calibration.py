@@ -24,6 +24,7 @@ import yaml
 
 from ...model import ObjectName, ProbeAction, ProbeplanError, Property
 from .features import measure
+from .features import residual as residual_of
 from .measured import Thresholds, classify, full_grasp
 
 #: The properties on the upper side of each node of the tree.
@@ -112,6 +113,10 @@ def fit(samples: list[Sample]) -> tuple[Thresholds, dict[str, Split]]:
     change.lower, change.upper = NODES["change_during"]
     plastic = [s for s in deformed if s.truth is Property.PLASTIC]
     elastic = [s for s in deformed if s.truth is not Property.PLASTIC]
+    # the residual as the tree reads it: its change during bounded below by the first node's threshold
+    for s in deformed:
+        if "residual_base" in s.features:
+            s.features["residual"] = residual_of(s.features, change.threshold)
     residual = best_split([s.features["residual"] for s in elastic], [s.features["residual"] for s in plastic])
     residual.lower, residual.upper = NODES["residual"]
     splits = {"change_during": change, "residual": residual}

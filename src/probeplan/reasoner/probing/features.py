@@ -291,6 +291,8 @@ def _sensing(record: ProbeRecord) -> dict[str, float]:
     held = s.extra.get("grippers_closed", s.extra.get("grasped"))
     if held is not None and len(held) == len(phase):
         out["grippers_closed"] = float(np.median(np.asarray(held, float)[idx]))
+    if record.action is not ProbeAction.PUSH:
+        out["grasp_change"] = _grasp_change(s, idx, pos, held)
     out["travel_m"] = travel
     if "commanded_travel" in s.extra and len(s.extra["commanded_travel"]):
         commanded = float(s.extra["commanded_travel"][0])
@@ -298,6 +300,29 @@ def _sensing(record: ProbeRecord) -> dict[str, float]:
     out["travel_ratio"] = _ratio(travel, commanded)        # NaN when the commanded travel is unknown
     out["stiffness_n_per_m"] = _ratio(out["end_force_n"], max(travel, 1e-4))
     return out
+
+
+def _grasp_change(s, idx: np.ndarray, pos: np.ndarray, held) -> float:
+    """How much the distance between the two hands holding the object changed while it was bent or folded.
+
+    Bend and fold hold the object in both grippers and carry one of them towards the other (a bend to
+    about 0.67 of the distance, a fold over onto the other edge). A part that does not give way keeps the
+    distance between the points it is held at, whatever the arms do; one that gives way lets the hands come
+    together. ``1 − distance at the end of the hold / distance when the motion began``: about 0 for a rigid
+    object, about 0.3 for a full bend and 0.9 for a full fold. It is what the robot feels from its own two
+    hands, so the grippers hiding a tightly bent rod from the top camera do not hide it. Only meaningful
+    while both grippers hold the object (NaN otherwise: a hand holding nothing moves freely).
+    """
+    if held is None or len(held) != len(pos) or not all(k in s.extra for k in ("other_x", "other_y", "other_z")):
+        return math.nan
+    if float(np.min(np.asarray(held, float)[idx])) < 2:
+        return math.nan
+    other = np.stack([s.extra["other_x"], s.extra["other_y"], s.extra["other_z"]], 1)
+    if len(other) != len(pos):
+        return math.nan
+    d0 = float(np.linalg.norm(pos[idx[0]] - other[idx[0]]))
+    d1 = float(np.linalg.norm(pos[idx[-1]] - other[idx[-1]]))
+    return 1.0 - d1 / d0 if d0 > 1e-6 else math.nan
 
 
 def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PARAMS) -> dict:
@@ -392,13 +417,13 @@ def _changes(f: dict[str, float], dimension: Dimension) -> dict:
         # silhouette's spread is the centreline's and the rod's own width's together (variances add), so the
         # width is taken out: what is left is how far the centreline left a straight line, the same for a
         # 3 mm wire and a 2 cm hose
-        out["change_during"] = centreline_spread(f["during_spread"], f["before_spread"])
+        out["image_change_during"] = centreline_spread(f["during_spread"], f["before_spread"])
         out["change_after"] = centreline_spread(f["after_spread"], f["before_spread"])
     elif dimension is Dimension.D2:
         # folding lays one half on the other: the region the sheet spans halves; flat again, it spans all of
         # it. The hull, not the visible pixels: an arm lying across a sheet that did not fold hides part of it
         # without shrinking the region it spans
-        out["change_during"] = 1.0 - _ratio(f["during_hull_area_m2"], f["before_hull_area_m2"])
+        out["image_change_during"] = 1.0 - _ratio(f["during_hull_area_m2"], f["before_hull_area_m2"])
         out["footprint_change_after"] = 1.0 - _ratio(f["after_hull_area_m2"], f["before_hull_area_m2"])
         # a crease that stays but springs partly open gives back much of the footprint, yet its raised half
         # no longer lies on the table: the side view sees the sheet stand up. The rise is counted in units
@@ -411,6 +436,25 @@ def _changes(f: dict[str, float], dimension: Dimension) -> dict:
         out["image_change_during"] = 1.0 - _ratio(f["during_height_m"], f["before_height_m"])
         out["change_during"] = f["indentation_fraction"]
         out["change_after"] = 1.0 - _ratio(f["after_height_m"], f["before_height_m"])
-    # the part of the deformation that stayed once the robot let go (0: all of it recovered)
-    out["residual"] = _ratio(max(out["change_after"], 0.0), max(out["change_during"], 1e-3))
+    if dimension is not Dimension.D3:
+        # the shape changed if the cameras saw it change or the hands felt it: the grippers hide the ends of a
+        # bent rod (all of a short one bent tight), but a rod that gave way let the hands come together
+        felt = f.get("grasp_change", math.nan)
+        out["change_during"] = max(out["image_change_during"], felt) if math.isfinite(felt) else out["image_change_during"]
+    # the part of the deformation that stayed once the robot let go (0: all of it recovered), in the measure the
+    # change after is measured in
+    out["residual_base"] = out["image_change_during"] if dimension is not Dimension.D3 else out["change_during"]
+    out["residual"] = residual(out, 1e-3)
     return out
+
+
+def residual(changes: dict, floor: float) -> float:
+    """The part of the change during the action that was still there after recovery: change after / change during,
+    both in the measure the change after is seen in (``residual_base``).
+
+    ``floor`` bounds the change during from below. The decision tree asks this only of an object whose shape
+    changed, that is whose change during was above the first node's threshold; the cameras can see less than
+    that when the grippers hide the bent part (a short rod bent tight under them), never more, so the tree
+    passes its threshold as the floor.
+    """
+    return _ratio(max(changes["change_after"], 0.0), max(changes["residual_base"], floor))

@@ -31,6 +31,7 @@ from ...lab.base import ProbeFailed, ProbeRecord
 from ...model import ELASTIC_PROPERTY, Dimension, ObjectName, ProbeplanError, Property
 from .base import ProbeDecision, Prober, probers
 from .features import measure
+from .features import residual as features_residual
 
 THRESHOLDS_FILE = "thresholds.yaml"
 BUNDLED = f"probeplan/reasoner/probing/{THRESHOLDS_FILE}"
@@ -144,6 +145,9 @@ def classify(features: dict, dimension: Dimension, thresholds: Thresholds) -> tu
                    "margin": _rounded(node_margin(change, thresholds.change))})
     if not deformed:
         return Property.RIGID, branch
+    if "residual_base" in features:
+        # the shape changed, so the change during was at least the threshold, whatever the cameras saw of it
+        residual = features["residual"] = features_residual(features, thresholds.change)
     if not math.isfinite(residual):
         raise ProbeplanError("probe record: the object's shape after recovery could not be measured")
     kept = residual > thresholds.residual
