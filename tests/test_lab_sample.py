@@ -78,6 +78,11 @@ def test_the_class_check_follows_the_robot_not_the_material():
     assert "would not crease" in behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 1.6e-5}, **foil)
     # a thick plate of the same aluminium does not crease under this robot
     assert behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 0.004}, **foil) != ""
+    # soft lead sheet: stood up at 70 deg and let go, a heavy one falls flat again under its own weight
+    lead = dict(E=1.4e10, ey=0.000345, friction=0.6, robot=robot)
+    heavy = {"length": 0.2379, "width": 0.1143, "thickness": 0.0004}         # 0.012 N m against 0.015 to yield
+    assert "too heavy" in behaves_as("plastic", "sheet", heavy, density=11340, **lead)
+    assert behaves_as("plastic", "sheet", {**heavy, "length": 0.12}, density=11340, **lead) == ""
 
 
 def test_materials_table_cites_a_source_for_every_material():

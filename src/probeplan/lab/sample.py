@@ -88,6 +88,7 @@ class Robot:
     bend_angle: float         # rad, total turning of a bend
     grasp_inset: float        # fraction of the length in from each end
     sheet_strips: int = 14    # the chain model's strips along a sheet: the fold's crease is about one strip round
+    fold_recover_to: float = math.radians(70.0)   # rad: recover unfolds a sheet back to this and lets go
 
     @classmethod
     def from_world(cls, cfg: dict | None = None) -> "Robot":
@@ -97,7 +98,7 @@ class Robot:
         ee, act = cfg["end_effector"], cfg["actions"]
         return cls(float(ee["moving"]["max_force"]), float(ee["moving"]["max_torque"]), float(act["push"]["force_limit"]),
                    float(ee["pad_radius"]), math.radians(float(act["bend"]["angle"])), float(act["grasp_inset"]),
-                   int(cfg["simulation"]["sheet_strips"]))
+                   int(cfg["simulation"]["sheet_strips"]), math.radians(float(act["fold"]["recover_to"])))
 
 
 #: Spring-back number of an elastic rod: its bending stiffness against the friction of its own weight on the
@@ -193,6 +194,11 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
                 return "the fold would not crease it"
             if sy * w * t ** 2 / 4 > 0.25 * M:
                 return "too strong for the arm to crease"
+            # recover stands the folded half up at fold_recover_to and lets go: the half's weight about the crease
+            # must stay under half the moment at which the crease starts to yield, or the sheet falls flat again
+            weight = density * _volume(shape, s) / 2 * 9.81 * (L / 4) * math.cos(robot.fold_recover_to)
+            if weight > 0.5 * sy * w * t ** 2 / 6:
+                return "too heavy to hold its crease when let go"
             return ""
         return f"a {shape} is not {cls}"
     h = _height(shape, s)
