@@ -73,3 +73,20 @@ def test_a_short_rod_bent_out_of_sight_is_decided_by_what_the_hands_felt(prober,
         # bent round so tight that the top camera sees little of it, yet the hands came together
         assert m["grasp_change"] > 0.25 and m["change_during"] == m["grasp_change"]
         assert m["image_change_during"] < m["grasp_change"]
+
+
+def test_a_small_wooden_ball_pressed_by_the_pad_does_not_give_way(prober):
+    # a 30 g oak sphere is a chain of four light slabs; with MuJoCo's default contact impedance the pad and
+    # the table sank into them by 3 mm under the 22 N push, which the robot felt as an 8 % indentation
+    from probeplan.lab.simulator import probe_spec
+    from probeplan.lab.spec import parse_spec
+    from probeplan.model import ProbeAction
+
+    doc = {"geometry": {"shape": "sphere", "radius": 0.02176}, "appearance": {"rgba": [0.6, 0.4, 0.22, 1.0]},
+           "material": {"young_modulus": 1.18e10, "damping": 0.002, "yield_strain": 0.00356, "poisson": 0.35,
+                        "mass": 0.0304, "friction": 0.53}}
+    record = probe_spec(parse_spec(doc, "oak_ball.yaml", "oak_ball"), ProbeAction.PUSH, seed=1)
+    decision = prober.decide(record, "brown_3D_sphere")
+    m = decision.evidence["measurements"]
+    assert decision.property.value == "is_rigid", decision.evidence["summary"]
+    assert m["peak_force_n"] > 20 and m["indentation_m"] < 0.001 and m["change_during"] < 0.02
