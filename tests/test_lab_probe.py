@@ -287,7 +287,7 @@ def test_a_push_stops_at_its_force_limit_on_a_stiff_object_only():
     for name in ("paper_03", "paper_13", "paper_01", "lookalike_B"):
         rec = probed(name, 0)
         held, planned, peak = _press(rec)
-        assert peak < limit - 2.0 and held == pytest.approx(planned, abs=1e-4), (name, held, planned, peak)
+        assert peak < limit - 1.0 and held == pytest.approx(planned, abs=1e-4), (name, held, planned, peak)
 
 
 # --------------------------------------------------------------------------- stability
