@@ -18,7 +18,10 @@ from .base import CameraModel, ProbeRecord, SensingSeries
 #: The fewest pixels of the top view that count as the object when locating it at the station.
 LOCATE_MIN_PX = 50
 #: The extra channels of a probe's sensing series, besides time, the acting end effector's position and force.
-EXTRA_CHANNELS = ("cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "grippers_closed")
+#: ``other_x``, ``other_y``, ``other_z``: the other end effector's position. With both grippers on an object, the
+#: robot feels from its two hands whether the object between them changed shape.
+EXTRA_CHANNELS = ("cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "other_x", "other_y", "other_z",
+                  "grippers_closed")
 
 
 class SensingRecorder:
@@ -32,9 +35,11 @@ class SensingRecorder:
         self.extra: dict[str, list[float]] = {k: [] for k in EXTRA_CHANNELS}
 
     def sample(self, t: float, phase: str, position: np.ndarray, force: np.ndarray, torque: np.ndarray,
-               other_force: np.ndarray, commanded: np.ndarray, grippers_closed: float) -> None:
+               other_force: np.ndarray, commanded: np.ndarray, grippers_closed: float,
+               other_position: np.ndarray | None = None) -> None:
         """One sample: the acting end effector's ``position``, the force and torque its actuators exert, the
-        other arm's force, the commanded position and how many grippers hold something."""
+        other arm's force, the commanded position, how many grippers hold something and where the other end
+        effector is (NaN when not given)."""
         self.times.append(t)
         self.pos.append(position.copy())
         self.force.append(float(np.linalg.norm(force)))
@@ -42,6 +47,8 @@ class SensingRecorder:
         e["cmd_x"].append(commanded[0]), e["cmd_y"].append(commanded[1]), e["cmd_z"].append(commanded[2])
         e["torque"].append(float(np.linalg.norm(torque)))
         e["other_force"].append(float(np.linalg.norm(other_force)))
+        op = other_position if other_position is not None else np.full(3, np.nan)
+        e["other_x"].append(float(op[0])), e["other_y"].append(float(op[1])), e["other_z"].append(float(op[2]))
         e["grippers_closed"].append(grippers_closed)
         self.phases.append(phase)
 

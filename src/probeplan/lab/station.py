@@ -286,7 +286,7 @@ class Station:
                     a = self._act[plan.acting]
                     recorder.sample(t, seg.phase, d.xpos[self._ee_body[plan.acting]], d.actuator_force[a[:3]],
                                     d.actuator_force[a[3:]], d.actuator_force[self._act[other][:3]],
-                                    poses[plan.acting].pos, self._grippers_closed())
+                                    poses[plan.acting].pos, self._grippers_closed(), d.xpos[self._ee_body[other]])
             self._check(t)
             if seg.phase == "settle":
                 self._keep_state("before")
