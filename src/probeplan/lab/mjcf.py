@@ -106,10 +106,14 @@ def _bin(x: Xml, cfg: dict, table_h: float) -> None:
     sx, sy, sz = cfg["size"]
     w = cfg["wall"]
     rgba = f(cfg["rgba"])
-    parts = [((0, 0, w / 2), (sx / 2, sy / 2, w / 2)),
+    # the floor reaches down into the table top (hidden there), so a thin sheet pressed onto it by the objects above
+    # cannot be pushed through it; the walls and floor contact as stiffly as the table does
+    sink = 0.03
+    parts = [((0, 0, (w - sink) / 2), (sx / 2, sy / 2, (w + sink) / 2)),
              ((sx / 2 - w / 2, 0, sz / 2), (w / 2, sy / 2, sz / 2)), ((-sx / 2 + w / 2, 0, sz / 2), (w / 2, sy / 2, sz / 2)),
              ((0, sy / 2 - w / 2, sz / 2), (sx / 2, w / 2, sz / 2)), ((0, -sy / 2 + w / 2, sz / 2), (sx / 2, w / 2, sz / 2))]
-    geoms = "".join(f'<geom type="box" pos="{f(p)}" size="{f(s)}" rgba="{rgba}" group="{GROUP_ENV}"/>' for p, s in parts)
+    geoms = "".join(f'<geom type="box" pos="{f(p)}" size="{f(s)}" rgba="{rgba}" group="{GROUP_ENV}" '
+                    f'solref="{CONTACT_SOLREF}"/>' for p, s in parts)
     x.bodies.append(f'<body name="bin" pos="{f(cx, cy, table_h)}">{geoms}</body>')
 
 
