@@ -82,6 +82,21 @@ def test_unbent_rod_is_left_sticking_out(tmp_path):
     assert json.loads((tmp_path / "execution" / "execution.json").read_text())["success"] is False
 
 
+def test_springy_fold_is_felt_and_opened_inside_the_bin(tmp_path):
+    """Both sheets folded: the wrist feels the elastic film pull back, not the limp cloth; the film is opened inside
+    the bin before it is let go, and both end inside it."""
+    r = probeplan("execute", "--scene", str(FIX / "cloth_and_film.yaml"), "--plan", str(FIX / "fold_both.py"),
+                  "--out", str(tmp_path), "--no-video", "--json")
+    assert r.returncode == 0, r.stderr[-2000:]
+    ex = json.loads(r.stdout)
+    steps = {s["step"]: s for s in ex["steps"]}
+    assert "springy" in steps["fold transparent_2D_circle"]["note"]
+    assert "springy" not in steps["fold yellow_2D_rectangle"]["note"]
+    assert "opened to" in steps["place transparent_2D_circle"]["note"]
+    assert "opened to" not in steps["place yellow_2D_rectangle"]["note"]
+    assert all(o["in_bin"] and not o["damaged"] for o in ex["objects"]) and ex["success"]
+
+
 def test_slipped_grasp_is_retried(tmp_path):
     """The simulator's test hook lets the first grasp of the block slip; the cameras see it and the pick is retried."""
     r = probeplan("execute", "--scene", str(FIX / "block.yaml"), "--plan", str(FIX / "pick_place_block.py"),

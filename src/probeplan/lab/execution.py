@@ -88,6 +88,9 @@ class Held:
     height: float                  # how far it hangs below the grip points
     shape: str = "as found"        # "as found", "bent", "folded"
     lifted: bool = False
+    springy: bool = False          # the moved gripper felt it pull back towards its rest shape
+    fold_radius: float = 0.0       # a fold: how far the fold line lies from grip_a (the grips' half chord)
+    flap: float = 0.0              # a fold: the flap's length from the fold line to its edge
 
 
 @dataclass
@@ -274,9 +277,7 @@ class Executor:
         ``depth``: how far down the object's side the fingers reach; ``lowest``: close on its lowest piece
         instead (the second gripper of a 3D object's grasp holds it from below).
         """
-        import mujoco
-
-        m, d = self.model, self.data
+        d = self.data
         p = self.pose[g].pos
         bodies = self.obj_bodies[index]
         # fingers reach down the object's side: what counts is the distance across, and below the top's height
@@ -285,17 +286,30 @@ class Executor:
         k = int(np.argmin(dist)) if lowest is False else int(np.argmin(d.xpos[bodies][:, 2]))
         if dist[k] > float(self.ex["grasp_reach"]):
             return False
+        self.model.eq_obj2id[self.weld[g]] = bodies[k]
+        self.anchor(g)
+        self.data.eq_active[self.weld[g]] = 1
+        return True
+
+    def anchor(self, g: str) -> None:
+        """Hold gripper ``g``'s piece where it is now relative to the gripper (at a grasp, and after a bend or fold).
+
+        After a bend or fold the wrists give way to the object, so that a shape the grippers forced a little past
+        what the object's joints allow (a turn about an axis a few degrees off the object's own, from the
+        perceived orientation) is not held as a fight between the two grasps: what remains is the object's own
+        springiness and weight.
+        """
+        import mujoco
+
+        m, d = self.model, self.data
         eq = self.weld[g]
-        m.eq_obj2id[eq] = bodies[k]
-        b1, b2 = self.grip_body[g], bodies[k]
+        b1, b2 = self.grip_body[g], int(m.eq_obj2id[eq])
         q1inv, rel = np.zeros(4), np.zeros(4)
         mujoco.mju_negQuat(q1inv, d.xquat[b1])
         mujoco.mju_mulQuat(rel, q1inv, d.xquat[b2])
         m.eq_data[eq, 0:3] = 0.0
         m.eq_data[eq, 3:6] = d.xmat[b1].reshape(3, 3).T @ (d.xpos[b2] - d.xpos[b1])
         m.eq_data[eq, 6:10] = rel
-        d.eq_active[eq] = 1
-        return True
 
     def release(self) -> None:
         for g in GRIPS:
@@ -318,6 +332,36 @@ class Executor:
                 mujoco.mj_contactForce(self.model, d, c, force)
                 total += abs(force[0])
         return total
+
+    def grip_load(self, g: str) -> tuple[float, float]:
+        """What gripper ``g``'s wrist feels from what it holds: (force N, torque N m), from its grasp constraint."""
+        import mujoco
+
+        d = self.data
+        rows = np.nonzero((d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY)
+                          & (d.efc_id[:d.nefc] == self.weld[g]))[0]
+        if len(rows) < 6 or not d.eq_active[self.weld[g]]:
+            return 0.0, 0.0
+        fr = d.efc_force[rows]
+        return float(np.linalg.norm(fr[:3])), float(np.linalg.norm(fr[3:6]))
+
+    def comply(self, g: str, rounds: int = 10, dt: float = 0.02) -> None:
+        """Let gripper ``g`` give way to what it holds: move it to where its grasp would pull no more.
+
+        The wrist yields in position only (a compliant arm), a few times over: a shape the grippers forced a
+        little too far (a fold whose layers cannot lie as close as commanded) relaxes to what the object takes.
+        """
+        d = self.data
+        eq = self.weld[g]
+        if not d.eq_active[eq]:
+            return
+        b2 = int(self.model.eq_obj2id[eq])
+        rel = self.model.eq_data[eq, 3:6].copy()
+        for _ in range(rounds):
+            R1 = d.xmat[self.grip_body[g]].reshape(3, 3)
+            want = d.xpos[b2] - R1 @ rel
+            self.pose[g] = Pose(want.copy(), self.pose[g].yaw, self.pose[g].pitch)
+            self.wait(dt)
 
     def _pad_force(self) -> float:
         import mujoco
@@ -527,13 +571,25 @@ class Executor:
             n = 40
             for k in range(1, n + 1):
                 self.move({"grip_b": over(th_max * k / n)}, duration=1.6 / n)
+                # the wrists are compliant while folding: each grasp gives way to what the sheet takes, so a
+                # turn about an axis a little off the sheet's own does not become a fight between the grasps
+                for g in GRIPS:
+                    self.anchor(g)
             hw = t.short_side / 2
             edge = a - u * ends
             pts = np.array([edge[:2] + v[:2] * hw, edge[:2] - v[:2] * hw, xc[:2] + v[:2] * hw, xc[:2] - v[:2] * hw])
             height = 2 * t.height + float(fo["clearance"])
+        for g in GRIPS:
+            self.anchor(g)
+        self.wait(0.1)
+        # what the wrist of the moved gripper feels: a springy object pulls back towards its rest shape
+        _, torque = self.grip_load("grip_b")
+        springy = torque > float(self.ex["springy_torque"])
         self.held = Held(o.index, ["grip_a", "grip_b"], self._footprint_from_world(pts, ["grip_a", "grip_b"]),
-                         height, "bent" if kind == "bend" else "folded")
-        return True, f"{'bent' if kind == 'bend' else 'folded'} on the table; held so until placed"
+                         height, "bent" if kind == "bend" else "folded", springy=springy,
+                         fold_radius=chord / 2 if kind == "fold" else 0.0, flap=chord / 2 + ends)
+        feel = f"; it pulls back with {torque:.2f} N m: springy" if springy else ""
+        return True, f"{'bent' if kind == 'bend' else 'folded'} on the table; held so until placed{feel}"
 
     def put_down_held(self) -> None:
         """Let go of a held object where it is (it keeps only what its material keeps)."""
@@ -627,7 +683,10 @@ class Executor:
                     else:
                         steady = sub.size > 0 and float(np.mean(sub >= rest - 0.006)) >= float(self.ex["support"])
                     spread = round(rest - float(sub.min()), 3) if thin and sub.size else 0.0
-                    key = (not fits, not steady, spread, round(rest, 3), round(x, 3), round(y, 3), round(abs(rot), 3))
+                    # ties: towards an end of the bin (a solid: whichever end is nearer, so tall solids stand at
+                    # the ends and leave the middle for what lies across them), then towards a long wall
+                    end = x - (c[0] - ix / 2) if thin else min(x - (c[0] - ix / 2), c[0] + ix / 2 - x)
+                    key = (not fits, not steady, spread, round(rest, 3), round(end, 3), round(y, 3), round(abs(rot), 3))
                     if best is None or key < best[0]:
                         # grip-frame centre: the footprint box centre is at (lo + hi) / 2 in the turned frame
                         off = (lo + hi) / 2
@@ -635,12 +694,95 @@ class Executor:
         _, centre, rot, rest, fits = best
         return centre, rot, rest, fits and rest + held.height <= self.geo["rim"] + float(self.ex["in_bin_tolerance"])
 
+    def choose_springy_fold_placement(self, held: Held) -> tuple[np.ndarray, float, float, bool, str] | None:
+        """Where a springy fold goes, and how it is let go: (grip-frame centre, turn, bed, fits, mode).
+
+        The fold line is the footprint's edge at the grips' +x (towards where the flap was). ``wall``: the fold
+        line along a long wall; the flap is opened to stand against it (it stands its own length above the bed),
+        so the wall holds what the film springs open to. ``flat``: the fold line along the bin's middle, the flap
+        opened down across the other half, the film lying across the bin between its walls (it rises a little
+        where it is wider than the bin). Whichever leaves the film's top lowest, then the corner. None when it
+        fits neither way.
+        """
+        xe, ye, hm = self.bin_heightmap()
+        c, (ix, iy, _) = self.geo["center"], self.geo["inner"]
+        cx, cy = (xe[:-1] + xe[1:]) / 2, (ye[:-1] + ye[1:]) / 2
+        gap = float(self.ex["fold"]["wall_gap"])
+        margin, step = float(self.ex["placement_margin"]), float(self.ex["placement_step"])
+        fp = held.footprint
+        fold_x = float(fp[:, 0].max())
+        grip_yaw = self._grip_frame(held.grips)[1]
+        rim = self.geo["rim"]
+        best = None
+        for mode in ("wall", "flat"):
+            for side in (1.0, -1.0):
+                world = side * math.pi / 2                  # the grips' +x points at that wall
+                rot = (world - grip_yaw + math.pi) % (2 * math.pi) - math.pi
+                cr, sr = math.cos(world), math.sin(world)
+                pts = np.column_stack([cr * fp[:, 0] - sr * fp[:, 1], sr * fp[:, 0] + cr * fp[:, 1]])
+                lo, hi = pts.min(axis=0), pts.max(axis=0)
+                wall_y = c[1] + side * iy / 2
+                # flat: the fold line off the middle by what the film is wider than the bin, so the half it lies on
+                # stays inside and the flap opens against the far wall
+                shift = max(0.0, fold_x - float(fp[:, 0].min()) - iy / 2 + 0.002)
+                fold_y = wall_y - side * gap if mode == "wall" else c[1] + side * shift
+                y = fold_y - side * fold_x                  # grip-frame centre
+                if not (c[1] - iy / 2 <= y + lo[1] and y + hi[1] <= c[1] + iy / 2):
+                    continue
+                room = ix - (hi[0] - lo[0])
+                if room < 0.001:
+                    continue
+                mx = min(margin, room / 2)
+                xs = np.arange(c[0] - ix / 2 + mx - lo[0], c[0] + ix / 2 - mx - hi[0] + 1e-9, step)
+                inward = side * (wall_y - cy)               # cells' distance in from that wall
+                if mode == "wall":                          # the bed, and the strip along the wall for the flap
+                    my = ((cy >= y + lo[1]) & (cy <= y + hi[1]) | (inward <= gap + 0.004)) & (inward >= 0.004)
+                    top = held.flap
+                else:                                       # the whole width
+                    my = (inward >= 0.004) & (inward <= iy - 0.004)
+                    top = float(self.ex["fold"]["flat_rise"])
+                for x in xs:
+                    mxs = (cx >= x + lo[0]) & (cx <= x + hi[0])
+                    sub = hm[np.ix_(mxs, my)]
+                    rest = float(sub.max()) if sub.size else self.geo["floor"]
+                    low = rest + top <= rim
+                    key = (not low, round(rest + top, 3), round(abs(x - (c[0] - ix / 2)), 3), round(abs(rot), 3))
+                    if best is None or key < best[0]:
+                        best = (key, np.array([x, y]), rot, rest, low, mode)
+        if best is None:
+            return None
+        return best[1], best[2], best[3], best[4], best[5]
+
+    def open_fold(self, held: Held, angle_deg: float) -> None:
+        """Turn a fold's flap back about its fold line to ``angle_deg`` (180 = folded, 0 = flat)."""
+        a = self.pose["grip_a"]
+        yaw = a.yaw
+        u = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        rr, clear = held.fold_radius, float(self.ex["fold"]["clearance"])
+        xc = a.pos + u * rr
+
+        def at(th: float) -> np.ndarray:
+            return xc + u * (rr * math.cos(th)) + np.array([0, 0, clear + rr * math.sin(th) - clear * math.cos(th)])
+
+        b = self.pose["grip_b"]
+        th0, th1 = b.pitch, math.radians(angle_deg)
+        off = b.pos - at(th0)
+        n = 20
+        for k in range(1, n + 1):
+            th = th0 + (th1 - th0) * k / n
+            self.move({"grip_b": Pose(at(th) + off, yaw, th)}, duration=0.8 / n)
+            self.anchor("grip_b")
+
     def place(self, o: ObjectState) -> tuple[bool, str, bool, str]:
         """Returns (ok, note, the grasp held on the way, what the cameras saw)."""
         held = self.held
         if held is None or held.index != o.index or not held.lifted:
             return False, "not in the grippers", False, "not_held"
-        centre, rot, rest, fits = self.choose_placement(held)
+        springy = self.choose_springy_fold_placement(held) if held.springy and held.shape == "folded" else None
+        if springy is not None:
+            centre, rot, rest, fits, mode = springy
+        else:
+            centre, rot, rest, fits = self.choose_placement(held)
         grips = held.grips
         gc, _ = self._grip_frame(grips)
         # the grips turn by rot about the grip-frame centre, which goes to ``centre``
@@ -670,6 +812,13 @@ class Executor:
         down = {g: Pose(p.pos - [0, 0, max(drop, 0.0)], p.yaw, p.pitch) for g, p in goal.items()}
         limit = float(self.ex["contact_stop"])
         felt = self.move(down, stop=lambda: self._contact_load(o.index) > limit)
+        opened = ""
+        if springy is not None:
+            fo = self.ex["fold"]
+            angle = float(fo["release_angle"] if mode == "wall" else fo["flat_release_angle"])
+            self.open_fold(held, angle)
+            opened = (", fold line along the wall, " if mode == "wall" else ", fold line along the middle, ") + \
+                f"opened to {angle:.0f}° before letting go (springy)"
         o.released = {g: Pose(self.pose[g].pos.copy(), self.pose[g].yaw, self.pose[g].pitch) for g in grips}
         o.held_shape = (held.footprint, held.height, held.shape)
         self.release()
@@ -680,6 +829,7 @@ class Executor:
         self.wait(float(self.ex["settle"]))
         seen = self.look_after_place(self._table_before, self._grid(), o)
         note = ("placed" + (", stopped on contact" if felt else "") +
+                opened +
                 ("" if fits else "; the footprint does not fit the bin"))
         return seen == "in_bin", note, True, seen
 

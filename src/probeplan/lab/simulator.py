@@ -9,7 +9,7 @@ probing station, where the object is simulated with its material (see
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -159,7 +159,14 @@ class MujocoLab(Lab):
             states[name] = ObjectState(name, index, t)
         slips = dict(self.slips) if self.slips is not None else parse_slips(os.environ.get("PROBEPLAN_LAB_SLIP", ""))
         retries = int(self.cfg["execution"]["max_retries"] if max_retries is None else max_retries)
-        ex = Executor(self.cfg, self.specs, self.laid, self.seed, slips, frames=frames)
+        # A disc is modelled as a chain of strips, which folds and bends only across them; a real disc folds
+        # along any diameter. The execution lays a disc's strips (turning it about its own centre, which changes
+        # nothing a camera sees) along the diameter the robot grasps: the perceived long axis.
+        laid = list(self.laid)
+        for st in states.values():
+            if self.specs[st.index].geometry.shape == "disc" and st.target.yaw is not None:
+                laid[st.index] = replace(laid[st.index], yaw=float(st.target.yaw))
+        ex = Executor(self.cfg, self.specs, laid, self.seed, slips, frames=frames)
         try:
             return ex.run(list(steps), states, retries)
         finally:
