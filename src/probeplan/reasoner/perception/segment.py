@@ -1,16 +1,8 @@
-"""Foreground against the empty table: which pixels of a view belong to objects.
+"""Perception's segmentation: which pixels of a view are objects, and splitting a region by colour.
 
-Each pixel ``I`` is compared with the same pixel ``B`` of the empty-table image
-as ``I ≈ k·B + r``: ``k`` is the best brightness gain (least squares) and ``r``
-the part a gain cannot explain. A shadow only darkens the table, so it has a
-small residual and ``0 < k < 1``; an object changes the colour (large residual),
-or darkens far more than a shadow does (black objects), or brightens the table
-(white and transparent objects). Transparent objects change the table only a
-little, which is why the thresholds are low and the mask is cleaned by
-morphology and a minimum metric area rather than by a high threshold.
-
-The pixel-level comparison lives in :mod:`probeplan.segmentation`, shared with the lab's probing station;
-splitting a region by colour is perception's own.
+The pixel-level foreground test against the empty table lives in :mod:`probeplan.segmentation`, shared
+with the lab's probing station; it is re-exported here. Splitting a region that holds two touching
+objects of clearly different colours is perception's own.
 """
 
 from __future__ import annotations
