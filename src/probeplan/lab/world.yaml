@@ -14,11 +14,11 @@ table:
   friction: 0.9
 
 # The open box the objects are packed into; part of the empty-table background. Its inside is
-# 0.290 x 0.154 m with 0.130 m walls: the paper's rods of 0.25 m and its 0.21 x 0.15 m paper fit as they
+# 0.290 x 0.154 m with 0.160 m walls: the paper's rods of 0.25 m and its 0.21 x 0.15 m paper fit as they
 # are, the 0.30 m cable only bent, the 0.25 x 0.18 m cloth and the 0.16 m film disc only folded.
 bin:
   center: [0.33, 0.25]          # x, y on the table
-  size: [0.306, 0.170, 0.138]   # outer x, y, z (inner: minus two walls across, one floor up)
+  size: [0.306, 0.170, 0.168]   # outer x, y, z (inner: minus two walls across, one floor up)
   wall: 0.008
   rgba: [0.25, 0.32, 0.38, 1.0]
 
