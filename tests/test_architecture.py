@@ -151,3 +151,16 @@ def test_version(cli):
     import probeplan
 
     assert probeplan.__version__ == metadata.version("probeplan")
+
+
+def test_the_command_keeps_its_exit_code_and_its_whole_output_through_the_quick_exit(tmp_path):
+    def command(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "probeplan.cli", *args], capture_output=True, text=True,
+                              timeout=120)
+
+    ok = command("plan", "--instance", "15", "--json")
+    assert ok.returncode == 0 and json.loads(ok.stdout)["valid"] is True        # all of it, flushed
+    bad = command("run", "--instance", "99", "-o", str(tmp_path / "o"))
+    assert bad.returncode == 2 and bad.stderr.startswith("probeplan: error: ") and bad.stdout == ""
+    invalid = command("validate", str(Path(__file__).parent / "fixtures" / "scripts" / "paper_a8_replanning.py"))
+    assert invalid.returncode == 1 and "Cannot push" in invalid.stdout

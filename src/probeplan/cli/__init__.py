@@ -65,3 +65,32 @@ def main() -> None:
         print("probeplan: aborted", file=sys.stderr)
         sys.exit(1)
     sys.exit(code if isinstance(code, int) else 0)
+
+
+def console() -> None:
+    """The ``probeplan`` command: :func:`main`, then a quick exit.
+
+    When a command has finished, everything it made is on disk (outputs are written atomically, the
+    knowledge base commits each write). What is left is the interpreter's own teardown, which destroys
+    the GL context and every library's objects one by one and takes 0.1–0.2 s of each command here. The
+    exit handlers still run (a Ray session, worker pools, temporary folders); the teardown is skipped.
+    """
+    import atexit
+    import os
+
+    try:
+        main()
+        code: object = 0
+    except SystemExit as e:
+        code = e.code
+    if code is not None and not isinstance(code, int):    # sys.exit("message"): the message, exit code 1
+        print(code, file=sys.stderr)
+        code = 1
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (BrokenPipeError, ValueError):               # a reader that went away, or a closed stream
+            pass
+    os._exit(code or 0)
+

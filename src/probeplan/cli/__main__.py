@@ -1,5 +1,5 @@
 """``python -m probeplan.cli``: the same as the ``probeplan`` command."""
 
-from . import main
+from . import console
 
-main()
+console()
