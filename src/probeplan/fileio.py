@@ -58,14 +58,22 @@ def write_atomically(path: Path | str, text: str) -> None:
         raise
 
 
-def load_yaml(text: str) -> Any:
+def load_yaml(text: str, where: str | None = None) -> Any:
     """``yaml.safe_load``, through libyaml's C parser when PyYAML has it.
 
     The same safe constructors and resolvers build the same values; only the parsing is done in C, which
     is several times faster on the bundled configuration files every command reads. Bad YAML raises
-    ``yaml.YAMLError`` as before.
+    ``yaml.YAMLError``, or, given ``where`` (the file it came from), one :class:`ProbeplanError`
+    ``WHERE: not valid YAML (…)``.
     """
     import yaml
 
     loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-    return yaml.load(text, Loader=loader)  # noqa: S506 (a safe loader)
+    if where is None:
+        return yaml.load(text, Loader=loader)  # noqa: S506 (a safe loader)
+    try:
+        return yaml.load(text, Loader=loader)  # noqa: S506
+    except yaml.YAMLError as e:
+        from .model import ProbeplanError
+
+        raise ProbeplanError(f"{where}: not valid YAML ({str(e).splitlines()[0]})") from None

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..fileio import write_atomically
-from ..model import Primitive, Property, Step
+from ..model import Dimension, ObjectName, Primitive, Property, Step
 
 VARIANTS = {
     "follows the rules": "the offline plan, every rule kept",
@@ -42,12 +42,6 @@ class Case:
     seed: int
     variant: str
     steps: tuple[str, ...]
-
-
-def _dimension(name: str) -> str:
-    """``gray_1D_line`` → ``1D`` (the dimension every object name carries)."""
-    parts = name.split("_")
-    return parts[1] if len(parts) > 2 else ""
 
 
 def variants_of(steps: list[Step], props: dict[str, frozenset]) -> dict[str, list[Step]]:
@@ -69,9 +63,9 @@ def variants_of(steps: list[Step], props: dict[str, frozenset]) -> dict[str, lis
     if plastic:
         deformed: list[Step] = []
         for s in steps:
-            dim = _dimension(s.obj)
-            if s.obj in plastic and s.action is Primitive.PICK and dim in ("1D", "2D"):
-                deformed.append(Step(Primitive.BEND if dim == "1D" else Primitive.FOLD, s.obj))
+            dim = ObjectName.parse(s.obj).dimension
+            if s.obj in plastic and s.action is Primitive.PICK and dim is not Dimension.D3:
+                deformed.append(Step(Primitive.BEND if dim is Dimension.D1 else Primitive.FOLD, s.obj))
             deformed.append(s)
             if s.obj in plastic and s.action is Primitive.PLACE and dim == "3D":
                 deformed.append(Step(Primitive.PUSH, s.obj))

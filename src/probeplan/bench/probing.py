@@ -25,7 +25,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import yaml
 
 from ..dataset import ground_truth, lookalikes, paper_object, paper_objects
 from ..model import ObjectName, ProbeplanError, Property
@@ -59,10 +58,7 @@ def user_truth(directory: str | Path) -> dict[str, Property]:
     path = Path(directory) / TRUTH_FILE
     if not path.exists():
         return {}
-    try:
-        data = load_yaml(path.read_text()) or {}
-    except yaml.YAMLError as e:
-        raise ProbeplanError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
+    data = load_yaml(path.read_text(), str(path)) or {}
     data = data.get("labels", data) if isinstance(data, dict) else data
     if not isinstance(data, dict):
         raise ProbeplanError(f"{path}: expected 'name: property' lines")

@@ -22,29 +22,11 @@ def placeholder(option: Any, ctx: Any) -> str | None:
         return None
     if option.metavar is not None:
         return option.metavar
-    try:
-        descriptor = getattr(option, "type_descriptor", None)
-        text = _type_placeholder(descriptor) if descriptor is not None else _click_type_placeholder(option.type)
-    except Exception:                            # another typer's internals: fall back on a plain word
-        text = "VALUE"
-    return text + ("..." if option.nargs != 1 else "")
+    return _type_placeholder(option.type) + ("..." if option.nargs != 1 else "")
 
 
-def _type_placeholder(descriptor: Any) -> str:
-    if descriptor.is_choice:
-        text = "|".join(str(c) for c in descriptor.choices or ())
-    elif descriptor.is_path:
-        text = PLACEHOLDERS.get(str(descriptor.path_type).lower(), "PATH")
-    elif descriptor.is_ranged:
-        text = PLACEHOLDERS.get(str(descriptor.ranged_type_name).lower(), "N")
-    else:
-        annotation = descriptor.annotation
-        text = PLACEHOLDERS.get(getattr(annotation, "__name__", str(annotation)).lower(), "VALUE")
-    return text
-
-
-def _click_type_placeholder(ptype: Any) -> str:
-    """The placeholder of a click parameter type (typer before 0.29 describes options by these)."""
+def _type_placeholder(ptype: Any) -> str:
+    """The placeholder of a click parameter type (``typer._click.types``)."""
     choices = getattr(ptype, "choices", None)
     if choices is not None:
         return "|".join(str(c) for c in choices)
@@ -58,16 +40,25 @@ def _click_type_placeholder(ptype: Any) -> str:
     return PLACEHOLDERS.get(name, "TEXT" if name in ("text", "string") else "VALUE")
 
 
-def _install_before_029(core: Any) -> None:
-    """typer before 0.29 shows an option's ``make_metavar()`` and an argument's type metavar: route both here."""
+def install() -> None:
+    """Make typer's help use :func:`placeholder` for every option (called once, when the CLI is imported).
+
+    typer (kept below 0.29, pyproject.toml) shows an option's ``make_metavar()`` and an argument's type
+    metavar; both are routed here. An argument's own column already shows its name (NAME, SCRIPT.py), so no
+    type is shown after it.
+    """
+    from typer import core
     from typer._click import types
+
+    if getattr(core.TyperOption, "_probeplan_placeholder", False):
+        return
 
     def make_metavar(self: Any, ctx: Any, **_: Any) -> str:
         return placeholder(self, ctx) or ""
 
-    core.TyperOption.make_metavar = make_metavar
-    core.TyperOption.display_type_rich = placeholder
-    core.TyperArgument.display_type_rich = lambda self, ctx: None
+    core.TyperOption.make_metavar = make_metavar                         # type: ignore[method-assign]
+    core.TyperOption.display_type_rich = placeholder                     # type: ignore[attr-defined]
+    core.TyperArgument.display_type_rich = lambda self, ctx: None        # type: ignore[attr-defined]
 
     def quiet_for_arguments(method: Any) -> Any:
         def get_metavar(self: Any, param: Any, ctx: Any = None, **kw: Any) -> Any:
@@ -82,19 +73,4 @@ def _install_before_029(core: Any) -> None:
         pending.extend(cls.__subclasses__())
         if "get_metavar" in cls.__dict__:
             cls.get_metavar = quiet_for_arguments(cls.__dict__["get_metavar"])
-
-
-def install() -> None:
-    """Make typer's help use :func:`placeholder` for every option (called once, when the CLI is imported)."""
-    from typer import core
-
-    if getattr(core.TyperOption, "_probeplan_placeholder", False):
-        return
-    if not hasattr(core.TyperOption, "display_type_rich"):
-        _install_before_029(core)
-        core.TyperOption._probeplan_placeholder = True                   # type: ignore[attr-defined]
-        return
-    core.TyperOption.display_type_rich = placeholder                     # type: ignore[method-assign]
-    # An argument's own column already shows its name (NAME, SCRIPT.py): no type after it.
-    core.TyperArgument.display_type_rich = lambda self, ctx: None        # type: ignore[method-assign]
     core.TyperOption._probeplan_placeholder = True                       # type: ignore[attr-defined]

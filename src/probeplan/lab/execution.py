@@ -31,7 +31,6 @@ for good, how high the bin is filled.
 from __future__ import annotations
 
 import math
-import os
 import time
 from dataclasses import dataclass
 
@@ -449,10 +448,6 @@ class Executor:
         ring = self._cells(grid, c[0], c[1], (ox / 2 + 0.15, oy / 2 + 0.15), 0.0, after.shape)
         new &= ring & ~self._cells(grid, c[0], c[1], (ox / 2 + 0.005, oy / 2 + 0.005), 0.0, after.shape)
         if new.sum() >= 6:
-            if os.environ.get("PROBEPLAN_EXEC_DEBUG"):
-                ii, jj = np.nonzero(new)
-                print("new on table:", [(round(grid[0] + (a + .5) * grid[2], 3), round(grid[1] + (b + .5) * grid[2], 3),
-                                          round(float(after[a, b] - before_table[a, b]), 3)) for a, b in zip(ii[:8], jj[:8])])
             return "outside_bin"
         return "in_bin"
 
@@ -924,14 +919,6 @@ class Executor:
             local = np.zeros((1, 3))
         return p + local @ R.T
 
-    def _shift(self, i: int) -> float:
-        m, d = self.model, self.data
-        worst = 0.0
-        for j in range(m.njnt):
-            if self.body_owner[m.jnt_bodyid[j]] == i and m.jnt_plasticadr[j] >= 0:
-                worst = max(worst, abs(float(d.plastic[m.jnt_plasticadr[j]] - m.qpos_spring[m.jnt_qposadr[j]])))
-        return worst
-
     def outcome(self, names: list[str]) -> tuple[list[ObjectOutcome], float]:
         m, d = self.model, self.data
         c, (ix, iy, _) = self.geo["center"], self.geo["inner"]
@@ -995,8 +982,6 @@ class Executor:
                 outcomes.append(StepOutcome(k + 1, label, 0, False, note="no such object on the table"))
                 completed = False
                 continue
-            if os.environ.get("PROBEPLAN_EXEC_DEBUG"):
-                print("before", label, {n: round(self._shift(st.index), 4) for n, st in states.items() if self._shift(st.index) > 0})
             if step.action in (Primitive.BEND, Primitive.FOLD):
                 nxt = steps[k + 1] if k + 1 < len(steps) else None
                 if nxt is not None and nxt.action is Primitive.PICK and nxt.obj == step.obj:

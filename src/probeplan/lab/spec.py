@@ -24,7 +24,6 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import yaml
 
 from ..model import Dimension, ProbeplanError
 from ..fileio import load_yaml
@@ -299,10 +298,7 @@ def read_yaml(path: Path | str, what: str):
     path = Path(path)
     if not path.is_file():
         raise ProbeplanError(f"{what} not found: {path}")
-    try:
-        return load_yaml(path.read_text())
-    except yaml.YAMLError as e:
-        raise ProbeplanError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
+    return load_yaml(path.read_text(), str(path))
 
 
 def load_spec_file(path: Path | str) -> ObjectSpec:

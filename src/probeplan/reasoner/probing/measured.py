@@ -25,7 +25,6 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-import yaml
 
 from ...lab.base import ProbeFailed, ProbeRecord
 from ...model import ELASTIC_PROPERTY, Dimension, ObjectName, ProbeplanError, Property
@@ -71,10 +70,7 @@ class Thresholds:
             if not p.is_file():
                 raise ProbeplanError(f"thresholds file not found: {p}")
             text, where = p.read_text(), str(p)
-        try:
-            data = load_yaml(text)
-        except yaml.YAMLError as e:
-            raise ProbeplanError(f"{where}: not valid YAML ({str(e).splitlines()[0]})") from None
+        data = load_yaml(text, where)
         if not isinstance(data, dict) or not isinstance(data.get("thresholds"), dict):
             raise ProbeplanError(f"{where}: expected a mapping 'thresholds' with change_during and residual")
         t = data["thresholds"]
