@@ -178,9 +178,13 @@ def test_a_killed_run_keeps_every_finished_trial_and_resumes(tmp_path):
     assert len(read_records(store)) == 15
 
 
+# The driver is started with Python's own SIGINT handler: a test run started in the background inherits
+# SIGINT ignored, and an ignored interrupt is not what this test is about.
 INTERRUPT_SCRIPT = """
+import signal
 import sys
 from pathlib import Path
+signal.signal(signal.SIGINT, signal.default_int_handler)
 import test_bench_harness
 from probeplan.bench.benchmark import SweepOptions
 from probeplan.bench.harness import run_sweep
