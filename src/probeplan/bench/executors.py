@@ -90,16 +90,8 @@ class LocalExecutor(Executor):
                 # Interrupted: drop queued trials and stop running ones at once (their results could
                 # no longer be stored; the next run does them again). The pool has no public way to
                 # stop its workers, so they are terminated through its process table.
-                procs = list((getattr(pool, "_processes", None) or {}).values())
-                for proc in procs:
+                for proc in list((getattr(pool, "_processes", None) or {}).values()):
                     proc.terminate()
-                for proc in procs:
-                    proc.join(timeout=5)
-                # Nobody reads the pool's call queue any more: its feeder thread must not be waited for at
-                # exit, or a driver whose queue still held trials would hang there instead of stopping.
-                queue = getattr(pool, "_call_queue", None)
-                if queue is not None:
-                    queue.cancel_join_thread()
             pool.shutdown(wait=finished, cancel_futures=True)
 
 
