@@ -109,3 +109,22 @@ def test_planning_a_run_loads_no_unified_planning():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "True True []"
+
+
+def test_the_search_options_are_the_drivers_own():
+    """The engines' options are what Fast Downward's driver would pass for them (its lama-first alias, as it expands it)."""
+    import importlib
+
+    from probeplan.planning.downward import SEARCH, build
+
+    downward = build().parents[2]
+    sys.path.insert(0, str(downward))
+    try:
+        aliases = importlib.import_module("driver.aliases")
+    finally:
+        sys.path.remove(str(downward))
+        for name in [m for m in sys.modules if m == "driver" or m.startswith("driver.")]:
+            del sys.modules[name]
+    lama_first = [x.replace(" ", "").replace("\n", "") for x in aliases.ALIASES["lama-first"]]
+    assert SEARCH["fast-downward"] == lama_first
+    assert SEARCH["fast-downward-opt"] == ["--search", "astar(lmcut())"]

@@ -24,10 +24,12 @@ from __future__ import annotations
 
 import importlib
 from functools import lru_cache
-from importlib import metadata
-from typing import Any, Callable, Generic, TypeVar
+from typing import TYPE_CHECKING, Any, Callable, Generic, TypeVar
 
 from .model import ProbeplanError
+
+if TYPE_CHECKING:
+    from importlib import metadata
 
 T = TypeVar("T")
 
@@ -44,6 +46,8 @@ GROUPS = {
 @lru_cache(maxsize=1)
 def _entry_points() -> dict[str, list[metadata.EntryPoint]]:
     """Every installed package's entry points in probeplan's groups, read once per process."""
+    from importlib import metadata     # here: importing it costs more than most runs spend on their backends
+
     everything = metadata.entry_points()
     return {group: list(everything.select(group=group)) for group in GROUPS.values()}
 

@@ -56,18 +56,23 @@ def difference(image: np.ndarray, background: np.ndarray) -> Difference:
     """Compare ``image`` with ``background`` (both H × W × 3 uint8, same camera)."""
     if image.shape != background.shape:
         raise ProbeplanError(f"image {image.shape} and empty-table image {background.shape} differ in size")
-    I = image.astype(np.float32) + 1.0
-    B = background.astype(np.float32) + 1.0
-    bb = (B * B).sum(-1)
-    k = (I * B).sum(-1) / bb
+    # One contiguous plane per channel: the sums over the three channels are written out (in the order a
+    # reduction adds them, so the numbers are the same), which is several times faster than reducing a
+    # last axis of length 3.
+    I = image.transpose(2, 0, 1).astype(np.float32, order="C") + 1.0
+    B = background.transpose(2, 0, 1).astype(np.float32, order="C") + 1.0
+    bb = B[0] * B[0] + B[1] * B[1] + B[2] * B[2]
+    k = (I[0] * B[0] + I[1] * B[1] + I[2] * B[2]) / bb
     # A global exposure change between the two captures would look like one big shadow or glare:
     # divide it out using the bulk of the image, which is table.
     g = float(np.median(k))
     if 0.5 < g < 2.0:
         k = k / g
         I = I / g
-    r = np.linalg.norm(I - k[..., None] * B, axis=-1) / np.sqrt(bb)
-    delta = np.linalg.norm(I - B, axis=-1) / 255.0
+    e0, e1, e2 = I[0] - k * B[0], I[1] - k * B[1], I[2] - k * B[2]
+    r = np.sqrt(e0 * e0 + e1 * e1 + e2 * e2) / np.sqrt(bb)
+    d0, d1, d2 = I[0] - B[0], I[1] - B[1], I[2] - B[2]
+    delta = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / 255.0
     return Difference(k, r, delta)
 
 

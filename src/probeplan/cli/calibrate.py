@@ -18,7 +18,7 @@ from ..fileio import write_atomically
 from ..model import ProbeplanError
 from .app import app
 from .bench import parse_int_list
-from .common import console, dumps, emit
+from .common import dumps, emit
 
 calibrate_app = typer.Typer(help="Fit the offline stages' thresholds to the lab.", no_args_is_help=True)
 app.add_typer(calibrate_app, name="calibrate")
@@ -48,6 +48,8 @@ def probing_cmd(
     from ..dataset import paper_objects
     from ..reasoner.probing import calibration as cal
     from ..reasoner.probing.measured import THRESHOLDS_FILE, user_thresholds_path
+
+    from .common import console
 
     seed_list = list(parse_int_list(seeds, "seeds", 0, 10**9))
     if not seed_list:

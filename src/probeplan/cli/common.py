@@ -5,12 +5,26 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Annotated, Any, Callable
+from typing import TYPE_CHECKING, Annotated, Any, Callable
 
 import typer
-from rich.console import Console
 
-console = Console(stderr=True)
+if TYPE_CHECKING:
+    from rich.console import Console
+
+_console: "Console | None" = None
+
+
+def __getattr__(name: str) -> Any:
+    # ``console`` (rich, on stderr) is made on first use: a quiet run never pays for importing rich
+    global _console
+    if name == "console":
+        if _console is None:
+            from rich.console import Console
+
+            _console = Console(stderr=True)
+        return _console
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 #: ``--force``, for every command that writes a folder of results (see :mod:`probeplan.outputs`).
 ForceOption = Annotated[bool, typer.Option(

@@ -13,7 +13,7 @@ from ..images import save_png
 from ..model import ProbeAction, ProbeplanError
 from .app import app
 from .bench import bench_app
-from .common import ForceOption, console, emit
+from .common import ForceOption, emit
 
 
 def camera_dict(cam) -> dict:
@@ -69,6 +69,8 @@ def scene_cmd(
         write_atomically(out / "scene.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
+        from .common import console
+
         console.print(f"scene {r['scene']} (seed {r['seed']}): {len(r['objects'])} objects -> {out}/top.png, "
                       f"{out}/side.png in {r['wall_time_s']:.2f} s", soft_wrap=True)
 
@@ -168,6 +170,8 @@ def probe_cmd(
         write_atomically(out / "probe.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
+        from .common import console
+
         s = r["sensing"]
         console.print(f"{r['object']}: {r['action']} + recover, peak force {s['peak_force_n']:.1f} N, travel "
                       f"{s['achieved_travel_m'] * 1000:.0f}/{s['commanded_travel_m'] * 1000:.0f} mm, "
@@ -292,6 +296,8 @@ def bench_lab(
         write_atomically(out / "bench_lab.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
+        from .common import console
+
         p, m = r["probe"], r["memory"]
         console.print(f"probe ({p['count']} runs, {p['failed']} failed): wall median {p['wall_time_s']['median']:.2f} s, "
                       f"max {p['wall_time_s']['max']:.2f} s (target: every probe <= 5 s, median <= 1 s), real-time "
@@ -333,6 +339,8 @@ def lab_sample(
     result = {**summary, "out": str(out), "truth": str(out / "truth.yaml")}
 
     def human(r: dict) -> None:
+        from .common import console
+
         classes = ", ".join(f"{c} {k}" for c, k in r["per_class"].items())
         console.print(f"{r['count']} objects ({classes}) from {len(r['per_material'])} materials -> {out}/",
                       soft_wrap=True)

@@ -112,14 +112,20 @@ def run_cmd(
     """Run the whole method on a scene: detect, name, look up or probe, plan, validate, report."""
     from ..run import RunOptions, run
     from ..run.progress import Progress, RichProgress
-    from .common import console, emit
+    from .common import emit
 
     options = RunOptions(out=out, instance=instance, scene=scene, seed=seed, kb=kb, naming=naming, probing=probing,
                          domain=domain, planner=planner, llm=llm, max_replans=max_replans, timeout=timeout,
                          detector=detector, detector_weights=detector_weights, vit_weights=vit_weights,
                          probe_frames=frames, force=force, kb_policy=kb_policy,
                          execute=execute, video=not no_video)
-    result = run(options, Progress() if quiet else RichProgress(console))
+    if quiet:
+        progress = Progress()
+    else:
+        from .common import console
+
+        progress = RichProgress(console)
+    result = run(options, progress)
     if result.status == "failed":
         _fail(result.to_dict(), as_json)
     emit(result.to_dict(), as_json, _show)

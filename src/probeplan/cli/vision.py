@@ -17,7 +17,7 @@ import typer
 from ..fileio import write_atomically
 from ..model import ProbeplanError
 from .app import app
-from .common import console, emit
+from .common import emit
 
 DetectorOpt = Annotated[str, typer.Option(
     "--detector", metavar="classical|grounding-dino", help="What finds the objects (default: classical segmentation).")]
@@ -133,6 +133,8 @@ def detect_cmd(
         write_atomically(out / "detection.json", dumps(result) + "\n")
 
     def human(r: dict) -> None:
+        from .common import console
+
         console.print(f"{r['detector']}: {len(r['objects'])} objects in {r['wall_time_s']:.2f} s", soft_wrap=True)
         for o in r["objects"]:
             console.print(f"  {o['index']:2d}  {o['name']:28s} top {o['top_box']}  side {o['side_box']}", soft_wrap=True)
@@ -163,6 +165,8 @@ def label_cmd(
                   "classes": [{"label": c.label, "score": round(c.score, 4)} for c in classes]}
 
     def human(r: dict) -> None:
+        from .common import console
+
         console.print(f"{r['label']}  ({r['source']})", soft_wrap=True)
         for c in r["classes"]:
             console.print(f"  {c['score']:.3f}  {c['label']}", soft_wrap=True)

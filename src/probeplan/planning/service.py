@@ -26,7 +26,7 @@ from ..instance import describe_instance
 from ..model import ProbeplanError, Task, optimal_plan_length
 from ..model import Step
 from ..validation import (
-    DEFAULT_TIMEOUT_S, PddlVerdict, ScriptVerdict, TrustedWorld, validate_pddl_plan, validate_script,
+    DEFAULT_TIMEOUT_S, PddlVerdict, ScriptVerdict, TrustedWorld, prepare_sandbox, validate_pddl_plan, validate_script,
 )
 from .base import DEFAULT_PLANNER, Planner, PlanningProblem, PlanResult, create_planner, domain_writers
 from .loop import DEFAULT_MAX_REPLANS, LoopResult, Round, replan_loop
@@ -177,6 +177,7 @@ def solve(task: Task, config: PlanningConfig | None = None) -> PlanningOutcome:
     """Plan ``task``: domain → instance → prepare → plan and validate, replanning up to ``config.max_replans`` times."""
     config = config or PlanningConfig()
     started = time.perf_counter()
+    prepare_sandbox()            # every plan is validated in the sandbox: check it runs while the plan is made
     timings: dict[str, float] = {}
     t = time.perf_counter()
     compiled_domain = compile_domain(task)

@@ -9,6 +9,7 @@ stage that asks for one, so a cassette replays a whole run.
 from __future__ import annotations
 
 import json
+import threading
 import time
 from functools import partial
 from pathlib import Path
@@ -18,6 +19,7 @@ from ..knowledge import KnowledgeBase, resolve_kb_path
 from ..lab.base import Lab, LabScene
 from ..model import ProbeplanError, optimal_plan_length
 from ..reasoner.namers import namers
+from ..reasoner.perception import prepare_perception
 from ..reasoner.perception.detectors import resolve_detector
 from ..reasoner.probing import probers
 from ..fileio import write_atomically
@@ -94,7 +96,7 @@ def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[
         prober_options = {"model": chat, "vit_weights": options.vit_weights} if options.probing != "measured" else {}
         make_prober = partial(probers.create, options.probing, **prober_options)
         detector = resolve_detector(options.detector, weights=options.detector_weights)
-        if options.probing not in probers.names():
+        if options.probing not in probers:           # another package's prober is looked up only if asked for
             raise ProbeplanError(f"--probing {options.probing}: no such prober is installed "
                                  f"(available: {', '.join(probers.names())})")
         with KnowledgeBase(resolve_kb_path(options.kb)) as kb:
@@ -103,6 +105,7 @@ def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[
             lab.frames_per_probe = options.probe_frames     # the report shows each probe as it happened
             try:
                 step = STEP_LAYOUT
+                prepare_perception()      # its set-up runs beside the lab's
                 with progress.stage(f"laying out {scene_source} (seed {options.seed})"):
                     t = time.perf_counter()
                     lab.setup(scene, seed=options.seed)
@@ -118,18 +121,21 @@ def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[
             finally:
                 lab.close()
         timings.update(reasoning.timings)
-        t = time.perf_counter()
-        views = _save_views(reasoning, out)
-        timings["save"] = timings.get("save", 0.0) + time.perf_counter() - t
-
-        step = STEP_PLANNING
-        task = reasoning.task(scene.instruction)
-        with progress.stage(f"planning ({options.domain} domain, {options.planner} planner)"):
-            config = PlanningConfig(options.planner, domain=options.domain, chat=chat,
-                                    max_replans=options.max_replans, timeout=options.timeout)
-            outcome = solve(task, config)
-        timings.update({k: v for k, v in outcome.timings.items() if k != "total"})
-        plan_files = outcome.write(out / "plan")
+        # The views are written while the planner runs: encoding PNGs holds no lock Python needs, and the
+        # planner is mostly other processes (Fast Downward, the sandbox), so the two share the machine.
+        saving = _ViewSaver(reasoning, out)
+        try:
+            step = STEP_PLANNING
+            task = reasoning.task(scene.instruction)
+            with progress.stage(f"planning ({options.domain} domain, {options.planner} planner)"):
+                config = PlanningConfig(options.planner, domain=options.domain, chat=chat,
+                                        max_replans=options.max_replans, timeout=options.timeout)
+                outcome = solve(task, config)
+            timings.update({k: v for k, v in outcome.timings.items() if k != "total"})
+            plan_files = outcome.write(out / "plan")
+        finally:
+            views = saving.files()            # waits for the views (and raises their write error, if any)
+            timings["save"] = timings.get("save", 0.0) + saving.seconds
     except ProbeplanError as e:
         if step == STEP_SETUP:
             raise                        # bad options: nothing was done yet
@@ -239,6 +245,33 @@ def _failed(options: RunOptions, scene: LabScene, scene_source: str, kb_path: st
 
 def _rounded(timings: dict[str, float]) -> dict[str, float]:
     return {k: round(v, 3) for k, v in timings.items()}
+
+
+class _ViewSaver:
+    """The run's views written to ``out/views`` on a thread of their own (see :func:`_save_views`)."""
+
+    def __init__(self, reasoning: Reasoning, out: Path) -> None:
+        self.seconds = 0.0
+        self._files: dict[str, str] = {}
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._save, args=(reasoning, out), name="probeplan-views", daemon=True)
+        self._thread.start()
+
+    def _save(self, reasoning: Reasoning, out: Path) -> None:
+        t = time.perf_counter()
+        try:
+            self._files = _save_views(reasoning, out)
+        except BaseException as e:      # handed to the run's thread by files()
+            self._error = e
+        self.seconds = time.perf_counter() - t
+
+    def files(self) -> dict[str, str]:
+        self._thread.join()
+        if isinstance(self._error, ProbeplanError) and not hasattr(self._error, "stage"):
+            self._error.stage = STEP_PROPERTIES     # type: ignore[attr-defined]  # the step the views belong to
+        if self._error is not None:
+            raise self._error
+        return self._files
 
 
 def _save_views(reasoning: Reasoning, out: Path) -> dict[str, str]:

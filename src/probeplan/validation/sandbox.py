@@ -36,6 +36,7 @@ import subprocess
 import sys
 import sysconfig
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -220,6 +221,21 @@ def os_sandbox() -> tuple[str | None, str]:
     return bwrap, "bubblewrap"
 
 
+_preparing: threading.Thread | None = None
+
+
+def prepare() -> None:
+    """Start finding out, on a thread of its own, whether bubblewrap runs here (:func:`os_sandbox`).
+
+    That takes a start of the interpreter inside it; a caller who will run a script soon (the planner,
+    before it plans) calls this so the check overlaps its own work instead of delaying the first script.
+    """
+    global _preparing
+    if _preparing is None and os_sandbox.cache_info().currsize == 0:
+        _preparing = threading.Thread(target=os_sandbox, name="probeplan-sandbox-check", daemon=True)
+        _preparing.start()
+
+
 def _stopped_by(returncode: int, limits: Limits) -> tuple[str, bool]:
     """Why a child without a verdict ended, and whether that counts as a timeout."""
     if returncode > 128 and returncode - 128 in (signal.SIGXCPU, signal.SIGKILL):
@@ -250,6 +266,8 @@ def run_in_sandbox(source: str, goal: dict[str, Any] | None = None, limits: Limi
         raise ProbeplanError("a plan script must be text")
     if len(source.encode("utf-8", "replace")) > MAX_SOURCE_BYTES:
         return SandboxRun(SandboxStatus.BLOCKED, f"refused: the script is larger than {MAX_SOURCE_BYTES} bytes", "")
+    if _preparing is not None:
+        _preparing.join()                  # its answer is os_sandbox()'s cached one
     bwrap, why = os_sandbox() if os_layer else (None, "switched off")
     root = Path(tempfile.mkdtemp(prefix="probeplan-sandbox-"))
     try:

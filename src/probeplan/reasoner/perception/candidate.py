@@ -38,6 +38,7 @@ class Candidate:
     fit: dict = field(default_factory=dict)   # profile → how well that solid matches the side view (Dice)
     uniformity: float = 1.0            # how evenly its top is lit, seen from above
     depth: float = 0.0                 # side-camera depth of its centroid
+    solids: dict = field(default_factory=dict, repr=False)   # (profile, height, convex) → (footprint, outline)
     colour_feat: np.ndarray = None     # its colour in the top view (see colour_features)
 
     @property

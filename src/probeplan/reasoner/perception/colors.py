@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import threading
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -18,8 +19,26 @@ from ...fileio import load_yaml
 TRANSPARENT = "transparent"
 
 
+_lab_tables: threading.Thread | None = None
+
+
+def prepare() -> None:
+    """Start OpenCV's one-off set-up of its Lab conversion on a thread of its own.
+
+    The first Lab conversion of a process fills OpenCV's tables (tens of milliseconds, in C, without
+    Python's lock); started early, that overlaps the caller's own work instead of the first naming.
+    """
+    global _lab_tables
+    if _lab_tables is None:
+        _lab_tables = threading.Thread(target=cv2.cvtColor, args=(np.zeros((1, 1, 3), np.float32), cv2.COLOR_RGB2LAB),
+                                       name="probeplan-lab-tables", daemon=True)
+        _lab_tables.start()
+
+
 def to_lab(rgb: np.ndarray) -> np.ndarray:
     """sRGB 0–255 (N × 3) → CIE Lab (N × 3; L 0–100)."""
+    if _lab_tables is not None:
+        _lab_tables.join()      # the tables are filled once; never convert while they are being filled
     a = np.asarray(rgb, np.float32).reshape(-1, 1, 3) / 255.0
     return cv2.cvtColor(a, cv2.COLOR_RGB2LAB).reshape(-1, 3)
 

@@ -29,7 +29,7 @@ _DARK = 60.0      # R + G + B below this: too dark for chromaticity
 def colour_features(rgb: np.ndarray) -> np.ndarray:
     """Per pixel (… × 3 sRGB): chromaticity r, g (× 100) and R + G + B."""
     x = np.asarray(rgb, np.float32)
-    total = x.sum(-1)
+    total = x[..., 0] + x[..., 1] + x[..., 2]       # exact (whole numbers), and far faster than sum(-1)
     out = np.empty(x.shape[:-1] + (3,), np.float32)
     out[..., 0] = 100.0 * x[..., 0] / (total + 1.0)
     out[..., 1] = 100.0 * x[..., 1] / (total + 1.0)

@@ -72,6 +72,21 @@ def _without_apex(base: np.ndarray) -> np.ndarray:
     return kept if np.count_nonzero(kept) >= 0.5 * np.count_nonzero(base) else base
 
 
+def _solid(c: Candidate, cam: CameraModel, tz: float, profile: str, h: float,
+           convex: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(footprint, world outline) of the solid of this profile and height, remembered on the candidate.
+
+    Both depend only on the top view (``c.base``, ``c.top_mask``), which the fitting passes never
+    change, so each solid tried is worked out once per object, not once per pass; a cone's or
+    frustum's footprint does not depend on its height at all.
+    """
+    key = (profile, h if profile in ("flat", "rounded") else None, convex)
+    if key not in c.solids:
+        fp = _model_footprint(c, cam, tz, profile, h)
+        c.solids[key] = (fp, geo.footprint_outline(fp, c.grid, convex=convex))
+    return c.solids[key]
+
+
 def _fit_model(c: Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: float,
                profile: str) -> tuple[float, float, np.ndarray]:
     """(height, overlap, footprint) of the solid of this profile that best matches the object's side pixels.
@@ -87,8 +102,7 @@ def _fit_model(c: Candidate, top_cam: CameraModel, side_cam: CameraModel, tz: fl
 
     def score(h: float) -> tuple[float, float, np.ndarray]:
         """(Dice overlap forgiving one pixel, exact Dice overlap, footprint) of the solid of height ``h``."""
-        fp = _model_footprint(c, top_cam, tz, profile, h)
-        outline = geo.footprint_outline(fp, c.grid, convex=convex)
+        fp, outline = _solid(c, top_cam, tz, profile, h, convex)
         if len(outline) < 3:
             return -1.0, -1.0, fp
         sil = geo.solid_silhouette(side_cam, outline, tz, h, c.roi, profile, convex=convex) & free
