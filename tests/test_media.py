@@ -99,3 +99,29 @@ def test_probe_decide_prints_the_decision_with_its_evidence_line(cli, tmp_path):
 def test_probe_decide_refuses_an_action_the_tree_cannot_decide_from(cli, tmp_path):
     code, out, err = cli("probe", "--object", "paper_06", "--decide", "--action", "push", "-o", str(tmp_path))
     assert code == 2 and "--decide" in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_evidence_writer_writes_exactly_the_files_it_promised(push_record, tmp_path):
+    """The run's background writer answers with paths at once; after wait() those files, and only those, exist."""
+    from probeplan.reasoner.reasoner import EvidenceWriter
+
+    writer = EvidenceWriter()
+    files = writer.save(push_record, tmp_path / "checks" / "pink_3D_cone")
+    writer.wait()
+    promised = {p for views in files.images.values() for p in views.values()} | {files.sensing} | set(files.media.values())
+    written = {p for p in (tmp_path / "checks" / "pink_3D_cone").iterdir()}
+    assert promised == written and len(promised) == 6 + 1 + 3
+    assert all(p.stat().st_size > 0 for p in written)
+
+
+def test_the_evidence_writer_reports_a_failed_write(push_record, tmp_path):
+    from probeplan.model import ProbeplanError
+    from probeplan.reasoner.reasoner import EvidenceWriter
+
+    blocker = tmp_path / "not_a_folder"
+    blocker.write_text("a file where the probe's folder should go")
+    writer = EvidenceWriter()
+    writer.save(push_record, blocker / "pink_3D_cone")
+    with pytest.raises((ProbeplanError, OSError)):
+        writer.wait()
+    writer.wait()                               # the error is reported once; nothing is left pending

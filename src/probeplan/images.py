@@ -21,7 +21,7 @@ def save_png(path: Path, image) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     rgb = np.ascontiguousarray(np.asarray(image)[..., :3])
     try:
-        ok = cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_PNG_COMPRESSION, 3])
+        ok = cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_PNG_COMPRESSION, 1])
     except cv2.error as e:                      # e.g. a file name OpenCV has no writer for
         raise ProbeplanError(f"cannot write image {path}: {str(e).strip().splitlines()[-1]}") from None
     if not ok:

@@ -24,6 +24,8 @@ if TYPE_CHECKING:                                   # only for the annotations: 
 
 #: Playback rate of the animations (frames per second).
 FPS = 8
+#: zlib level of the PNGs: the fastest, since a run writes several per probe (files about a tenth larger).
+PNG_LEVEL = 1
 #: Colours of the shaded motion phases in the sensing plot.
 PHASE_COLOURS = {"settle": "#eeeeee", "approach": "#dde8f5", "deform": "#f9d9c4", "hold": "#f6c2a0",
                  "recover": "#d5efd0", "release": "#e6dcf2", "settle_after": "#eeeeee"}
@@ -110,7 +112,8 @@ def _difference(a, b):
     """How much ``a`` differs from ``b`` per pixel, as an orange heat image (brighter: more different)."""
     import numpy as np
 
-    diff = np.abs(a.astype(np.int32) - b.astype(np.int32)).sum(axis=2)
+    d = np.abs(a.astype(np.int16) - b.astype(np.int16))
+    diff = d[..., 0] + d[..., 1] + d[..., 2]        # whole numbers: the sum over the channels, written out
     heat = np.clip(diff * (255.0 / 120.0), 0, 255).astype(np.uint8)     # a fixed scale, so images compare
     return np.stack([heat, (heat * 0.55).astype(np.uint8), np.zeros_like(heat)], axis=2)
 
@@ -136,7 +139,7 @@ def save_difference_view(record: ProbeRecord, path: Path, view: str = "side", pa
         x = k * (width + gap)
         sheet.paste(crop, (x, label_h))
         draw.text((x + 2, 3), label, fill=(0, 0, 0), font=font)
-    return _replace_with(Path(path), lambda tmp: sheet.save(tmp, format="PNG"))
+    return _replace_with(Path(path), lambda tmp: sheet.save(tmp, format="PNG", compress_level=PNG_LEVEL))
 
 
 def travel(sensing: SensingSeries):
@@ -188,19 +191,32 @@ def save_sensing_plot(record: ProbeRecord, path: Path, title: str = "") -> Path:
                       levels, legend=True)
     chart = draw_chart(t, [force, lower], spans=spans, title=title,
                        span_labels=("approach", "deform", "hold", "recover", "release"))
-    return _replace_with(Path(path), lambda tmp: chart.save(tmp, format="PNG"))
+    return _replace_with(Path(path), lambda tmp: chart.save(tmp, format="PNG", compress_level=PNG_LEVEL))
 
 
-def save_probe_media(record: ProbeRecord, directory: Path, title: str = "") -> dict[str, Path]:
-    """Every medium the record allows, in ``directory``; returns them by key (``animation_side``, …)."""
+def probe_media(record: ProbeRecord, directory: Path) -> dict[str, Path]:
+    """The media the record allows, by key (``animation_<view>``, ``difference``, ``sensing_plot``), and the
+    file :func:`save_probe_media` writes each to; nothing is written."""
     directory = Path(directory)
     media: dict[str, Path] = {}
     if record.frames:
         for view in record.frames[0].images:           # the views the lab recorded, side first
-            media[f"animation_{view}"] = save_animation(record.frames, view, directory / f"animation_{view}.webp", title)
+            media[f"animation_{view}"] = directory / f"animation_{view}.webp"
     if record.action is ProbeAction.PUSH and "side" in record.background and "side" in record.cameras:
-        media["difference"] = save_difference_view(record, directory / "difference.png")
+        media["difference"] = directory / "difference.png"
     if len(record.sensing.time):
-        media["sensing_plot"] = save_sensing_plot(record, directory / "sensing.png",
-                                                  f"{title}: {record.action.value} and recover" if title else "")
+        media["sensing_plot"] = directory / "sensing.png"
+    return media
+
+
+def save_probe_media(record: ProbeRecord, directory: Path, title: str = "") -> dict[str, Path]:
+    """Every medium the record allows, in ``directory`` (:func:`probe_media`); returns them by key."""
+    media = probe_media(record, directory)
+    for key, path in media.items():
+        if key.startswith("animation_"):
+            save_animation(record.frames, key.removeprefix("animation_"), path, title)
+        elif key == "difference":
+            save_difference_view(record, path)
+        else:
+            save_sensing_plot(record, path, f"{title}: {record.action.value} and recover" if title else "")
     return media

@@ -169,20 +169,57 @@ def object_signature(detection: DetectedObject) -> dict:
     return visual_signature(fp.length, fp.width, detection.height, detection.color, detection.rgb)
 
 
+def probe_files(record: ProbeRecord, directory: Path) -> ProbeFiles:
+    """Where :func:`save_probe` writes the probe's files, and what the robot felt; nothing is written."""
+    from ..lab.probing import summarize
+    from ..media import probe_media
+
+    directory = directory.resolve()
+    images = {ph: {v: directory / f"{ph}_{v}.png" for v in record.images[ph]} for ph in PHASES if ph in record.images}
+    return ProbeFiles(record.action, images, directory / "sensing.csv", summarize(record), record.sim_time_s,
+                      record.wall_time_s, probe_media(record, directory))
+
+
 def save_probe(record: ProbeRecord, directory: Path, title: str = "") -> ProbeFiles:
     """The probe's images as ``<phase>_<view>.png``, its sensing series as ``sensing.csv`` and its media
     (:func:`probeplan.media.save_probe_media`: animations, sensing plot, push difference view) in ``directory``."""
-    from ..lab.probing import summarize
     from ..media import save_probe_media
 
-    directory = directory.resolve()
+    files = probe_files(record, directory)
+    directory = files.sensing.parent
     directory.mkdir(parents=True, exist_ok=True)
-    images = {ph: {v: save_png(directory / f"{ph}_{v}.png", img) for v, img in record.images[ph].items()}
-              for ph in PHASES if ph in record.images}
-    sensing = record.sensing.save(directory / "sensing.csv")
-    media = save_probe_media(record, directory, title or directory.name)
-    return ProbeFiles(record.action, images, sensing, summarize(record), record.sim_time_s, record.wall_time_s,
-                      media)
+    for ph, views in files.images.items():
+        for v, path in views.items():
+            save_png(path, record.images[ph][v])
+    record.sensing.save(files.sensing)
+    save_probe_media(record, directory, title or directory.name)
+    return files
+
+
+class EvidenceWriter:
+    """Writes probes' files (:func:`save_probe`) on a thread of its own, while the robot goes on.
+
+    Encoding a probe's PNGs and drawing its plots take about a tenth of a second, most of it in
+    libraries that release Python's lock, and the next probe is mostly physics and rendering that
+    do too, so the two share the machine. :meth:`save` answers at once with where the files will be;
+    :meth:`wait` returns when they are all written, and raises the first write's error.
+    """
+
+    def __init__(self) -> None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="probeplan-evidence")
+        self._pending: list = []
+
+    def save(self, record: ProbeRecord, directory: Path) -> ProbeFiles:
+        self._pending.append(self._pool.submit(save_probe, record, directory))
+        return probe_files(record, directory)
+
+    def wait(self) -> None:
+        pending, self._pending = self._pending, []
+        errors = [e for e in (f.exception() for f in pending) if e is not None]
+        if errors:
+            raise errors[0]
 
 
 class PropertyReasoner:
@@ -214,6 +251,7 @@ class PropertyReasoner:
         # first, the run is warned (e.g. a language model's reading of the images against the measurement).
         self._cross_check = cross_check
         self._other_records: list[ProbeRecord] = []     # the re-probe rule's probes not kept, of the last object
+        self._writer: EvidenceWriter | None = None       # writes the probes' files during run()
 
     @property
     def prober(self) -> Prober:
@@ -250,10 +288,23 @@ class PropertyReasoner:
                               kb_policy=self.policy.value)
         self._shared = {b for b in (ObjectName.parse(x).base for x in names)
                         if sum(ObjectName.parse(y).base == b for y in names) > 1}
-        for i, obj in enumerate(named):
-            reasoning.objects.append(self._settle(lab, obj, i, len(named), reasoning))
+        self._writer = EvidenceWriter() if self.out_dir is not None else None
+        try:
+            for i, obj in enumerate(named):
+                reasoning.objects.append(self._settle(lab, obj, i, len(named), reasoning))
+        finally:
+            if self._writer is not None:
+                t = time.perf_counter()
+                self._writer.wait()              # every probe's files are on disk before the run goes on
+                timings["save"] += time.perf_counter() - t
         self.progress("properties known", len(named), len(named))
         return reasoning
+
+    def _save(self, record: ProbeRecord, *where: str) -> ProbeFiles | None:
+        """Have the probe's files written under ``out_dir/<where…>`` (when there is an ``out_dir``)."""
+        if self._writer is None or self.out_dir is None:
+            return None
+        return self._writer.save(record, self.out_dir.joinpath(*where))
 
     # ------------------------------------------------------------------ one object
 
@@ -332,7 +383,7 @@ class PropertyReasoner:
         check_s = timings["probe"] - probe_before + timings["decide"] - decide_before
         self._refuse_impossible(decision, obj.name, dim)
         t = time.perf_counter()
-        files = save_probe(record, self.out_dir / "checks" / obj.name) if self.out_dir is not None else None
+        files = self._save(record, "checks", obj.name)
         timings["save"] += time.perf_counter() - t
         measured = fingerprint(decision.property.value, decision.method or self.prober.name, action.value,
                                decision.evidence)
@@ -415,9 +466,9 @@ class PropertyReasoner:
         self._compare(record, obj.name, decision, reasoning)
 
         t = time.perf_counter()
-        files = save_probe(record, self.out_dir / "probes" / obj.name) if self.out_dir is not None else None
-        others = [save_probe(r, self.out_dir / "probes" / obj.name / f"strength_{r.strength:g}")
-                  for r in self._other_records] if self.out_dir is not None else []
+        files = self._save(record, "probes", obj.name)
+        others = [f for r in self._other_records
+                  if (f := self._save(r, "probes", obj.name, f"strength_{r.strength:g}")) is not None]
         timings["save"] += time.perf_counter() - t
         evidence = self._evidence(decision, action, failed, files, others)
         measured = fingerprint(decision.property.value, decision.method or self.prober.name, action.value,

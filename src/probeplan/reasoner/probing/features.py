@@ -124,15 +124,27 @@ def end_effector_mask(img: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarr
     return m
 
 
+# The per-pixel arithmetic below works on one plane per colour channel and writes sums over the three
+# channels out, in the order a reduction adds them: the same numbers, several times faster than reducing
+# a last axis of length 3.
+
+
+def _planes(img: np.ndarray, offset: float = 0.0) -> np.ndarray:
+    """An H × W × 3 image as float32 channel planes (3 × H × W), plus ``offset``."""
+    return img.transpose(2, 0, 1).astype(np.float32, order="C") + np.float32(offset)
+
+
 def _chromaticity(img: np.ndarray) -> np.ndarray:
-    f = img.astype(np.float32) + 4.0
-    return f / f.sum(-1, keepdims=True)
+    """Colour with brightness divided out, as channel planes (3 × H × W; the three sum to 1)."""
+    f = _planes(img, 4.0)
+    return f / (f[0] + f[1] + f[2])
 
 
 def _distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Euclidean distance between the last axes of ``a`` and ``b``."""
-    d = a - b
-    return np.sqrt(np.einsum("...c,...c->...", d, d))
+    """Per pixel, the Euclidean distance between channel planes ``a`` and ``b`` (3 × H × W, or 3 values)."""
+    b = np.asarray(b, np.float32).reshape((3,) + (1,) * (a.ndim - 1)) if np.ndim(b) == 1 else b
+    d0, d1, d2 = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+    return np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
 
 
 def table_chromaticity(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
@@ -143,7 +155,7 @@ def table_chromaticity(background: np.ndarray, p: SilhouetteParams = PARAMS) -> 
     if table.sum() < 0.05 * table.size:
         raise ProbeplanError("probe record: the empty-station image shows no table (too few table-coloured pixels)")
     # a thinned sample of the table is plenty for a median, and much faster
-    return np.median(chroma[table][::7], axis=0)
+    return np.array([np.median(c[table][::7]) for c in chroma], np.float32)
 
 
 def empty_station(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
@@ -168,11 +180,12 @@ def object_mask(img: np.ndarray, background: np.ndarray, table: np.ndarray, regi
     chromaticity and is rejected; a black object is caught by being darker
     than any shadow.
     """
-    diff = _distance(img.astype(np.float32), background.astype(np.float32)) / 255.0
+    I, B = _planes(img), _planes(background)
+    diff = _distance(I, B) / 255.0
     changed = diff > p.unchanged
     off_table = _distance(_chromaticity(img), table) > p.chroma
-    lum_i = img.astype(np.float32).mean(-1) + 1.0
-    lum_b = background.astype(np.float32).mean(-1) + 1.0
+    lum_i = (I[0] + I[1] + I[2]) / 3 + 1.0
+    lum_b = (B[0] + B[1] + B[2]) / 3 + 1.0
     # darker than any shadow, where the station itself is lit (the side view's sky is black already)
     very_dark = ((lum_i / lum_b) < p.darker) & (lum_b > 30.0)
     m = changed & (off_table | very_dark) & ~end_effector_mask(img, p)
