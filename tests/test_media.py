@@ -107,7 +107,7 @@ def test_the_evidence_writer_writes_exactly_the_files_it_promised(push_record, t
 
     writer = EvidenceWriter()
     files = writer.save(push_record, tmp_path / "checks" / "pink_3D_cone")
-    writer.wait()
+    writer.close()
     promised = {p for views in files.images.values() for p in views.values()} | {files.sensing} | set(files.media.values())
     written = {p for p in (tmp_path / "checks" / "pink_3D_cone").iterdir()}
     assert promised == written and len(promised) == 6 + 1 + 3
@@ -124,4 +124,4 @@ def test_the_evidence_writer_reports_a_failed_write(push_record, tmp_path):
     writer.save(push_record, blocker / "pink_3D_cone")
     with pytest.raises((ProbeplanError, OSError)):
         writer.wait()
-    writer.wait()                               # the error is reported once; nothing is left pending
+    writer.close()                              # the error is reported once; nothing is left pending

@@ -227,3 +227,20 @@ def test_a_scene_file_with_a_repeated_object(tmp_path, cli):
     assert data["objects"][0]["properties"] == data["objects"][1]["properties"]
     assert data["scene"]["name"] == "two_blocks" and data["success"]
     assert len(data["plan"]) == data["optimal_length"]
+
+
+def test_a_run_that_fails_at_once_still_exits_cleanly_with_its_one_line(tmp_path):
+    """The lab's GL warm-up starts before the options are checked; a run refused right away must still end
+    with its one error line and exit code, the warm-up thread finished, not a crash at exit."""
+    import subprocess
+    import sys
+
+    bad_kb = tmp_path / "not_a_folder"
+    bad_kb.write_text("x")
+    for _ in range(3):
+        proc = subprocess.run([sys.executable, "-c", "from probeplan.cli import console; console()", "run",
+                               "--instance", "15", "--kb", str(bad_kb / "kb.sqlite"), "--out", str(tmp_path / "o"),
+                               "--quiet"], capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 2, proc.stderr
+        lines = proc.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("probeplan: error:"), proc.stderr

@@ -77,6 +77,7 @@ def console() -> None:
     """
     import atexit
     import os
+    import threading
 
     try:
         main()
@@ -86,6 +87,11 @@ def console() -> None:
     if code is not None and not isinstance(code, int):    # sys.exit("message"): the message, exit code 1
         print(code, file=sys.stderr)
         code = 1
+    # probeplan's own background threads (opening the GL context, checking the sandbox) finish before the
+    # exit handlers take down what they use; a command that failed early may have started one
+    for thread in threading.enumerate():
+        if thread is not threading.current_thread() and thread.name.startswith("probeplan-"):
+            thread.join(timeout=10)
     atexit._run_exitfuncs()
     for stream in (sys.stdout, sys.stderr):
         try:

@@ -110,7 +110,11 @@ def run_cmd(
     force: ForceOption = False,
 ) -> None:
     """Run the whole method on a scene: detect, name, look up or probe, plan, validate, report."""
-    from ..run import RunOptions, run
+    from ..lab import prepare_lab
+    from ..run.options import RunOptions
+
+    prepare_lab(RunOptions.lab)         # the lab's one-off set-up runs beside the imports below
+    from ..run import run
     from ..run.progress import Progress, RichProgress
     from .common import emit
 

@@ -15,6 +15,8 @@ os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
 
 from .base import (  # noqa: E402
     CameraModel, Lab, LabScene, ProbeFailed, ProbeRecord, ProbeRefused, ProbeTarget, SensingSeries, Views, labs,
+    prepare_lab,
 )
 
-__all__ = ["Lab", "LabScene", "ProbeFailed", "ProbeRefused", "ProbeRecord", "ProbeTarget", "SensingSeries", "Views", "CameraModel", "labs"]
+__all__ = ["Lab", "LabScene", "ProbeFailed", "ProbeRefused", "ProbeRecord", "ProbeTarget", "SensingSeries", "Views", "CameraModel", "labs",
+           "prepare_lab"]

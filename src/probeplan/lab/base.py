@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -53,12 +54,26 @@ class CameraModel:
     K: tuple[tuple[float, float, float], ...]
     world_to_camera: tuple[tuple[float, ...], ...]  # 4 × 4
 
+    @cached_property
+    def K_array(self) -> np.ndarray:
+        """``K`` as a 3 × 3 array (made once: perception projects thousands of times per scene)."""
+        a = np.asarray(self.K, float)
+        a.flags.writeable = False
+        return a
+
+    @cached_property
+    def T_array(self) -> np.ndarray:
+        """``world_to_camera`` as a 4 × 4 array (made once)."""
+        a = np.asarray(self.world_to_camera, float)
+        a.flags.writeable = False
+        return a
+
     def project(self, points: np.ndarray) -> np.ndarray:
         """World points (N × 3) → pixel coordinates (N × 2)."""
         pts = np.atleast_2d(np.asarray(points, float))
-        T = np.asarray(self.world_to_camera)
+        T = self.T_array
         cam = pts @ T[:3, :3].T + T[:3, 3]
-        uv = cam @ np.asarray(self.K).T
+        uv = cam @ self.K_array.T
         return uv[:, :2] / uv[:, 2:3]
 
     def pixel_to_plane(self, u: float, v: float, z: float) -> np.ndarray:
@@ -297,6 +312,14 @@ class Lab(abc.ABC):
         that cannot vary its probe may ignore it; the record says which strength was used.
         """
 
+    @classmethod
+    def prepare(cls) -> None:
+        """Start one-off set-up of the process (drivers, renderers) in the background, before a lab is made.
+
+        Nothing by default. A caller with other work to do first (importing, reading the knowledge base)
+        calls :func:`prepare_lab` as early as it can; it must never change what the lab does later.
+        """
+
     def physics_warnings(self) -> list[str]:
         """What the simulator (or the robot's driver) warned about since the last call, each once; none by
         default. The run reports them in its log, its JSON and its report."""
@@ -325,3 +348,17 @@ class Lab(abc.ABC):
 
 #: Labs by name: ``labs.create("mujoco", ...)``.
 labs: Registry[Lab] = Registry("lab", {"mujoco": "probeplan.lab.simulator:MujocoLab"})
+
+
+def prepare_lab(name: str) -> None:
+    """Let the lab called ``name`` start its one-off set-up in the background (:meth:`Lab.prepare`).
+
+    A name no lab has is left for :meth:`Registry.create` to refuse when the lab is made.
+    """
+    try:
+        factory = labs.factory(name)
+    except ProbeplanError:
+        return
+    prepare = getattr(factory, "prepare", None)
+    if callable(prepare):
+        prepare()

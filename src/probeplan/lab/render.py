@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import threading
 
 # The GL backend (MUJOCO_GL) is chosen for the whole package in probeplan.lab, before this imports MuJoCo.
 import mujoco
@@ -14,9 +15,61 @@ _context = None
 _size = (0, 0)
 
 
+_warming: threading.Thread | None = None
+
+#: A model whose one frame makes Mesa build its renderer and compile the shaders every scene needs.
+_WARM_UP_MODEL = """<mujoco><visual><global offwidth="64" offheight="48"/><quality shadowsize="256"/></visual>
+<asset><texture name="t" type="2d" builtin="checker" width="16" height="16"/><material name="m" texture="t"/></asset>
+<worldbody><light pos="0 0 2" castshadow="true"/><camera name="c" pos="0 0 1"/>
+<geom type="plane" size="1 1 .1" material="m"/><geom type="box" size=".1 .1 .1" pos="0 0 .1" rgba=".8 .2 .2 1"/>
+</worldbody></mujoco>"""
+
+
+def warm_up(width: int, height: int) -> None:
+    """Open the GL context and render one small frame on a thread of its own (EGL only).
+
+    The first frame of a process costs about a tenth of a second inside Mesa (opening the device,
+    compiling shaders), without Python's lock; started while the caller imports and lays out the
+    scene, it is done by the time the first real frame is drawn. The context is released again, so
+    the thread that renders next can make it its own.
+    """
+    global _warming
+    if _warming is not None or _context is not None or os.environ.get("MUJOCO_GL", "").lower() != "egl":
+        return
+    _warming = threading.Thread(target=_warm, args=(width, height), name="probeplan-gl-warm-up", daemon=True)
+    _warming.start()
+
+
+def _warm(width: int, height: int) -> None:
+    global _context, _size
+    try:
+        import mujoco.egl as mjegl
+        from mujoco.egl import egl_ext as EGL
+        from mujoco.rendering.classic import gl_context
+
+        context = gl_context.GLContext(width, height)
+        context.make_current()
+        model = mujoco.MjModel.from_xml_string(_WARM_UP_MODEL)
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        ctx = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_100.value)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, ctx)
+        scene, cam = mujoco.MjvScene(model, maxgeom=10), mujoco.MjvCamera()
+        cam.type, cam.fixedcamid = mujoco.mjtCamera.mjCAMERA_FIXED, 0
+        mujoco.mjv_updateScene(model, data, mujoco.MjvOption(), None, cam, mujoco.mjtCatBit.mjCAT_ALL, scene)
+        mujoco.mjr_render(mujoco.MjrRect(0, 0, 64, 48), scene, ctx)
+        ctx.free()
+        EGL.eglMakeCurrent(mjegl.EGL_DISPLAY, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
+        _context, _size = context, (width, height)
+    except Exception:       # the renderer's own first use reports what is wrong, in one line
+        pass
+
+
 def _gl(width: int, height: int):
     """The process's GL context, created on first use (creating one per model would cost far more)."""
     global _context, _size
+    if _warming is not None:
+        _warming.join()
     if _context is None or _size[0] < width or _size[1] < height:
         try:
             from mujoco.rendering.classic import gl_context

@@ -59,6 +59,14 @@ class MujocoLab(Lab):
         self._background: Views | None = None
         self._probes = 0
 
+    @classmethod
+    def prepare(cls) -> None:
+        """Open the GL context and draw a first small frame on a thread (:func:`.render.warm_up`)."""
+        from .render import warm_up
+
+        img = world_config()["image"]
+        warm_up(int(img["width"]), int(img["height"]))
+
     # ------------------------------------------------------------------ scene
 
     def setup(self, scene: LabScene, seed: int = 0) -> None:

@@ -221,6 +221,13 @@ class EvidenceWriter:
         if errors:
             raise errors[0]
 
+    def close(self) -> None:
+        """Wait for every write (:meth:`wait`) and end the thread."""
+        try:
+            self.wait()
+        finally:
+            self._pool.shutdown(wait=True)
+
 
 class PropertyReasoner:
     """Paper Alg. 1 over a lab: observe, name, then look up or probe every object.
@@ -295,7 +302,7 @@ class PropertyReasoner:
         finally:
             if self._writer is not None:
                 t = time.perf_counter()
-                self._writer.wait()              # every probe's files are on disk before the run goes on
+                self._writer.close()             # every probe's files are on disk before the run goes on
                 timings["save"] += time.perf_counter() - t
         self.progress("properties known", len(named), len(named))
         return reasoning

@@ -65,12 +65,14 @@ def run(options: RunOptions, progress: Progress | None = None,
 
 
 def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[], Lab] | None) -> RunResult:
-    from ..lab import labs
+    from ..lab import labs, prepare_lab
     from ..llm.spec import chat_model_or_none
     from ..llm.transcript import Transcript
     from ..llm.usage import UsageLedger
 
     started = time.perf_counter()
+    if lab_factory is None:
+        prepare_lab(options.lab)          # (the CLI has usually done so already: it is done once)
     progress = progress or Progress()
     options.check()
     out = Path(options.out).resolve()

@@ -28,13 +28,13 @@ PIXEL_CENTRE = 0.5
 
 
 def camera_centre(cam: CameraModel) -> np.ndarray:
-    T = np.asarray(cam.world_to_camera, float)
+    T = cam.T_array
     return -T[:3, :3].T @ T[:3, 3]
 
 
 def camera_depth(cam: CameraModel, points: np.ndarray) -> np.ndarray:
     """Distance along the optical axis of world points (N × 3)."""
-    T = np.asarray(cam.world_to_camera, float)
+    T = cam.T_array
     return np.atleast_2d(points) @ T[2, :3] + T[2, 3]
 
 
@@ -62,14 +62,13 @@ class PlaneGrid:
 
     def homography(self, cam: CameraModel, z: float) -> np.ndarray:
         """3 × 3 map from grid (col, row, 1) to image pixels for the plane at height ``z``."""
-        T = np.asarray(cam.world_to_camera, float)
         M = np.array([[self.res, 0, self.x0], [0, self.res, self.y0], [0, 0, z], [0, 0, 1]])
-        return _TO_INDEX @ np.asarray(cam.K, float) @ T[:3, :] @ M
+        return _TO_INDEX @ cam.K_array @ cam.T_array[:3, :] @ M
 
     def rectify(self, image: np.ndarray, cam: CameraModel, z: float, *, nearest: bool = True) -> np.ndarray:
         """Resample a view (mask or image) onto this grid of the plane at height ``z``."""
         H = self.homography(cam, z)
-        src = image.astype(np.uint8) if image.dtype == bool else image
+        src = image.view(np.uint8) if image.dtype == bool else image      # a mask's bytes are 0 and 1 already
         out = cv2.warpPerspective(src, H, (self.width, self.height),
                                   flags=(cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR) | cv2.WARP_INVERSE_MAP,
                                   borderMode=cv2.BORDER_CONSTANT, borderValue=0)
@@ -151,7 +150,7 @@ def prism_silhouette(cam: CameraModel, outline: np.ndarray, table_z: float, h: f
     canvas = np.zeros(roi.shape, np.uint8)
     proj = _project_levels(cam, outline, table_z, np.array([0.0, h]), np.array([roi.x0, roi.y0], float))
     _fill(canvas, proj[0], proj[1], 1, convex)
-    return canvas.astype(bool)
+    return canvas.view(bool)          # filled with 0 and 1 only: a view, no copy
 
 
 def height_levels(h_max: float, coarse: float = 0.002) -> np.ndarray:
@@ -207,4 +206,4 @@ def solid_silhouette(cam: CameraModel, outline: np.ndarray, table_z: float, h: f
     canvas = np.zeros(roi.shape, np.uint8)
     hull = cv2.convexHull(np.round(uv * 16).astype(np.int32))
     cv2.fillConvexPoly(canvas, hull, 1, shift=4)
-    return canvas.astype(bool)
+    return canvas.view(bool)
