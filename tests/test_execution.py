@@ -174,3 +174,31 @@ def test_report_shows_film_and_bin_in_a_browser(packed_run, tmp_path):
     images = {alt: (done, width) for alt, done, width in json.loads(html_lib.unescape(m.group(1)))}
     for alt in ("the whole execution, side camera", "the packed bin from above", "the packed bin from the side"):
         assert images[alt][0] and images[alt][1] > 100, images
+
+
+def test_a_fold_that_finds_one_edge_looks_again_and_folds(tmp_path):
+    """The robot acts on a footprint 10 cm off along the cloth's length (as after a slip had dragged it): one
+    gripper closes on nothing, the top camera finds the cloth again, and the second attempt folds it."""
+    import math
+    from dataclasses import replace
+
+    from probeplan.lab.simulator import MujocoLab, scene_from_file
+    from probeplan.reasoner.perception.perceive import perceive_targets
+
+    lab = MujocoLab()
+    try:
+        lab.setup(scene_from_file(FIX / "cloth_and_film.yaml"), seed=0)
+        targets = perceive_targets(lab)
+        cloth = targets["yellow_2D_rectangle"]
+        yaw = cloth.yaw or 0.0
+        off = (cloth.position[0] + 0.10 * math.cos(yaw), cloth.position[1] + 0.10 * math.sin(yaw))
+        stale = {"yellow_2D_rectangle": replace(cloth, position=off)}
+        steps = [Step(Primitive.FOLD, "yellow_2D_rectangle"), Step(Primitive.PICK, "yellow_2D_rectangle"),
+                 Step(Primitive.PLACE, "yellow_2D_rectangle")]
+        record = lab.execute(steps, stale, frames=False)
+    finally:
+        lab.close()
+    fold = record.steps[0]
+    assert fold.ok and fold.attempts == 2 and "looking again" in fold.note, fold
+    assert record.retries >= 1
+    assert {o.name: o.in_bin for o in record.objects}["yellow_2D_rectangle"]

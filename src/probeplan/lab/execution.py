@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -461,6 +461,43 @@ class Executor:
         rise = table[mask] - self.geo["table"]
         return float(np.mean(rise > min(0.6 * target.height, 0.003) - 1e-4)) > 0.3 and float(rise.max()) < target.height + 0.02
 
+    def relocate(self, o: ObjectState) -> bool:
+        """Look for the object again where it lay, with the top camera's depth, and act on where it is now.
+
+        A failed grasp can drag a sheet or cloth aside. The table's height map is compared with the
+        empty table; of the raised regions, the one that overlaps most with the object's last known
+        footprint (grown by a few centimetres) is taken, and its minimum-area rectangle becomes the
+        object's new footprint. False (and the target unchanged) when nothing raised is there.
+        """
+        import cv2
+
+        table, grid = self.table_heights()
+        t = o.target
+        x0, y0, cell = grid
+        raised = (table - self.geo["table"] > max(min(0.5 * t.height, 0.003), 0.0008)).astype(np.uint8)
+        yaw = t.yaw if t.yaw is not None else 0.0
+        near = self._cells(grid, t.position[0], t.position[1], (t.long_side / 2 + 0.05, t.short_side / 2 + 0.05),
+                           yaw, table.shape)
+        n, labels = cv2.connectedComponents(raised, connectivity=8)
+        best, overlap = 0, 0
+        for k in range(1, n):
+            here = int(np.count_nonzero((labels == k) & near))
+            if here > overlap:
+                best, overlap = k, here
+        if overlap < 4:
+            return False
+        ii, jj = np.nonzero(labels == best)
+        pts = np.column_stack([x0 + (ii + 0.5) * cell, y0 + (jj + 0.5) * cell]).astype(np.float32)
+        (cx, cy), (w, h), angle = cv2.minAreaRect(pts)
+        length, width = (w, h) if w >= h else (h, w)
+        theta = math.radians(angle) if w >= h else math.radians(angle + 90.0)
+        length, width = length + cell, width + cell
+        extent = (abs(length * math.cos(theta)) + abs(width * math.sin(theta)),
+                  abs(length * math.sin(theta)) + abs(width * math.cos(theta)))
+        o.target = replace(t, position=(float(cx), float(cy)), extent=extent, length=float(length),
+                           width=float(width), yaw=float(theta % math.pi))
+        return True
+
     # ------------------------------------------------------------------ where to act
 
     def grasp_points(self, t: ProbeTarget) -> dict[str, np.ndarray]:
@@ -585,6 +622,19 @@ class Executor:
                          fold_radius=chord / 2 if kind == "fold" else 0.0, flap=chord / 2 + ends)
         feel = f"; it pulls back with {torque:.2f} N m: springy" if springy else ""
         return True, f"{'bent' if kind == 'bend' else 'folded'} on the table; held so until placed{feel}"
+
+    def shape_with_retries(self, o: ObjectState, kind: str, max_retries: int) -> tuple[bool, str, int]:
+        """:meth:`shape`, tried again (up to ``max_retries`` more times) after looking where the object lies now,
+        when the grippers did not close on both ends. Returns (ok, note, attempts)."""
+        attempt, ok, note = 0, False, ""
+        while attempt <= max_retries:
+            attempt += 1
+            ok, note = self.shape(o, kind)
+            if ok or note != "the grippers did not close on both ends" or not self.relocate(o):
+                break
+        if attempt > 1:
+            note += f" (attempt {attempt}, after looking again where it lies)"
+        return ok, note, attempt
 
     def put_down_held(self) -> None:
         """Let go of a held object where it is (it keeps only what its material keeps)."""
@@ -985,8 +1035,9 @@ class Executor:
             if step.action in (Primitive.BEND, Primitive.FOLD):
                 nxt = steps[k + 1] if k + 1 < len(steps) else None
                 if nxt is not None and nxt.action is Primitive.PICK and nxt.obj == step.obj:
-                    ok, note = self.shape(o, step.action.value)
-                    outcomes.append(StepOutcome(k + 1, label, 1, ok, seen="held " + ("bent" if step.action is Primitive.BEND else "folded") if ok else "",
+                    ok, note, tries = self.shape_with_retries(o, step.action.value, max_retries)
+                    retries += tries - 1
+                    outcomes.append(StepOutcome(k + 1, label, tries, ok, seen="held " + ("bent" if step.action is Primitive.BEND else "folded") if ok else "",
                                                 position=self.object_position(o.index), note=note,
                                                 sim_time_s=self.t - t_step))
                     completed &= ok
@@ -998,9 +1049,10 @@ class Executor:
                 continue
             if step.action is Primitive.PICK:
                 if o.pending_shape:
-                    ok, note = self.shape(o, o.pending_shape)
+                    ok, note, tries = self.shape_with_retries(o, o.pending_shape, max_retries)
+                    retries += tries - 1
                     so = outcomes[deferred.pop(o.name)]
-                    so.attempts, so.ok, so.note = 1, ok, note + " (deferred to here)"
+                    so.attempts, so.ok, so.note = tries, ok, note + " (deferred to here)"
                     so.position = self.object_position(o.index)
                     so.seen = ("held bent" if o.pending_shape == "bend" else "held folded") if ok else "failed"
                     o.pending_shape = None
@@ -1014,6 +1066,8 @@ class Executor:
                     ok, note, held = self.pick(o, slip)
                     if ok:
                         break
+                    if note == "the grippers found nothing to close on":
+                        self.relocate(o)        # it may have been moved: look where it lies now
                 retries += attempt - 1
                 if attempt > 1:
                     note += f" (after {attempt - 1} retr{'y' if attempt == 2 else 'ies'}: the first grasp slipped)" if ok else ""
