@@ -40,7 +40,7 @@ from ..model import Dimension, Primitive, ProbeplanError, Step
 from .base import CameraModel, ExecutionRecord, ObjectOutcome, ProbeTarget, StepOutcome
 from .geometry import deformable_model, whole_geom
 from .mjcf import (CONTACT_SOLREF, GRASP_SOLREF, GROUP_OBJECT, GROUP_ROBOT, PAD_CONTYPE, Xml, _assemble,
-                   _bin, _environment, add_object, f)
+                   FLEX_SOLIMP, _bin, _environment, add_object, f)
 from .spec import ObjectSpec
 from .world import CameraPose, camera_poses, light_poses, rng_for
 
@@ -145,8 +145,10 @@ class Executor:
         self.models = [deformable_model(s, sim["rod_segments"], sim["sheet_strips"], sim["solid_layers"]) for s in specs]
         self.body_names: list[list[str]] = []
         for i, (spec, om, lo) in enumerate(zip(specs, self.models, laid)):
+            # sheets get near-rigid contacts (as every object at the probing station does): pressed by their own
+            # spring against the bin, a film would otherwise sink millimetres into its floor and walls
             self.body_names.append(add_object(x, spec, om, f"obj{i}", (lo.position[0], lo.position[1], table_h), lo.yaw,
-                                              free=True))
+                                              free=True, solimp=FLEX_SOLIMP if spec.dimension is Dimension.D2 else ""))
         ee = cfg["end_effector"]
         rgba, wrist = f(ee["rgba"]), f(ee["wrist_rgba"])
         nocol = f'contype="0" conaffinity="0" group="{GROUP_ROBOT}"'
