@@ -154,3 +154,33 @@ def test_two_processes_write_at_once_without_losing_anything(tmp_path):
         assert con.execute("SELECT COUNT(*) FROM schema_version").fetchone()[0] == 1
     finally:
         con.close()
+
+
+# Opens the knowledge base once the go file appears, as several processes starting at once would.
+OPENER = r"""
+import os, sys, time
+from probeplan.knowledge import KnowledgeBase
+
+path, go = sys.argv[1], sys.argv[2]
+while not os.path.exists(go):
+    time.sleep(0.0005)
+KnowledgeBase(path).close()
+"""
+
+
+def test_several_processes_opening_a_new_file_at_once_all_open_it(tmp_path):
+    """Four processes open a file that does not exist yet at the same instant, five times over: each switches it
+    to write-ahead logging, and none is told the database is locked (SQLite does not wait for that itself)."""
+    for round_ in range(5):
+        d = tmp_path / f"round{round_}"
+        d.mkdir()
+        procs = [subprocess.Popen([sys.executable, "-c", OPENER, str(d / "kb.sqlite"), str(d / "go")],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(4)]
+        time.sleep(0.3)
+        (d / "go").touch()
+        for proc in procs:
+            _, err = proc.communicate(timeout=120)
+            assert proc.returncode == 0, err[-500:]
+        with KnowledgeBase(d / "kb.sqlite") as kb:
+            assert kb.path.is_file()
+        assert sqlite3.connect(d / "kb.sqlite").execute("PRAGMA journal_mode").fetchone()[0] == "wal"

@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import os
 import sqlite3
+import time
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -78,7 +79,7 @@ class KnowledgeBase:
                 # isolation_level=None: no implicit transactions; every write opens its own below.
                 self._conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
                 self._conn.execute(f"PRAGMA busy_timeout = {int(timeout * 1000)}")
-                self._conn.execute("PRAGMA journal_mode = WAL")
+                _use_wal(self._conn, timeout)
                 self._conn.execute("PRAGMA synchronous = FULL")
                 # Only a missing or older schema needs the write lock, so opening never waits for a writer.
                 if current_version(self._conn) != SCHEMA_VERSION:
@@ -333,6 +334,23 @@ class KnowledgeBase:
             yield
         except sqlite3.Error as e:
             raise ProbeplanError(f"cannot {doing} knowledge base {self.path}: {e}") from None
+
+
+def _use_wal(conn: sqlite3.Connection, timeout: float) -> None:
+    """Switch the file to write-ahead logging, waiting up to ``timeout`` for another process doing the same.
+
+    Two processes opening a new file at once both try to switch it; SQLite answers the second one's switch
+    "database is locked" at once, without waiting its busy timeout, so the wait is done here.
+    """
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            conn.execute("PRAGMA journal_mode = WAL")
+            return
+        except sqlite3.OperationalError as e:
+            if "locked" not in str(e) and "busy" not in str(e) or time.monotonic() > deadline:
+                raise
+            time.sleep(0.01)
 
 
 def _with_variant(entry: Entry, variant: int) -> Entry:
