@@ -5,7 +5,10 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, Callable
+
+if TYPE_CHECKING:
+    from concurrent.futures import Future
 
 
 #: Pseudo file systems no output may go to (``--out /proc/...`` would only ever fail, half-way through a run).
@@ -77,3 +80,36 @@ def load_yaml(text: str, where: str | None = None) -> Any:
         from .model import ProbeplanError
 
         raise ProbeplanError(f"{where}: not valid YAML ({str(e).splitlines()[0]})") from None
+
+
+class BackgroundWrites:
+    """Writing files on a thread of its own (named ``probeplan-<name>``) while the caller goes on.
+
+    Encoding images and drawing plots spend most of their time in libraries that release Python's lock,
+    so they share the machine with the caller's own work. :meth:`submit` returns the write's future;
+    :meth:`wait` returns once every write submitted so far is done and raises the first one's error;
+    :meth:`close` waits, then ends the thread.
+    """
+
+    def __init__(self, name: str) -> None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"probeplan-{name}")
+        self._pending: list[Future[Any]] = []
+
+    def submit(self, write: Callable[..., Any], *args: Any) -> "Future[Any]":
+        future = self._pool.submit(write, *args)
+        self._pending.append(future)
+        return future
+
+    def wait(self) -> None:
+        pending, self._pending = self._pending, []
+        errors = [e for e in (f.exception() for f in pending) if e is not None]
+        if errors:
+            raise errors[0]
+
+    def close(self) -> None:
+        try:
+            self.wait()
+        finally:
+            self._pool.shutdown(wait=True)

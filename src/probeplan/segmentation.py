@@ -52,15 +52,20 @@ class Difference:
         return fg.astype(bool)
 
 
+def channel_planes(image: np.ndarray, offset: float = 0.0) -> np.ndarray:
+    """An H × W × 3 image as contiguous float32 channel planes (3 × H × W), plus ``offset``.
+
+    Per-pixel arithmetic over the three channels is done on these planes, the sums written out in the
+    order a reduction adds them: the same numbers, several times faster than reducing a last axis of 3.
+    """
+    return image.transpose(2, 0, 1).astype(np.float32, order="C") + np.float32(offset)
+
+
 def difference(image: np.ndarray, background: np.ndarray) -> Difference:
     """Compare ``image`` with ``background`` (both H × W × 3 uint8, same camera)."""
     if image.shape != background.shape:
         raise ProbeplanError(f"image {image.shape} and empty-table image {background.shape} differ in size")
-    # One contiguous plane per channel: the sums over the three channels are written out (in the order a
-    # reduction adds them, so the numbers are the same), which is several times faster than reducing a
-    # last axis of length 3.
-    I = image.transpose(2, 0, 1).astype(np.float32, order="C") + 1.0
-    B = background.transpose(2, 0, 1).astype(np.float32, order="C") + 1.0
+    I, B = channel_planes(image, 1.0), channel_planes(background, 1.0)
     bb = B[0] * B[0] + B[1] * B[1] + B[2] * B[2]
     k = (I[0] * B[0] + I[1] * B[1] + I[2] * B[2]) / bb
     # A global exposure change between the two captures would look like one big shadow or glare:

@@ -67,7 +67,7 @@ def variants_of(steps: list[Step], props: dict[str, frozenset]) -> dict[str, lis
             if s.obj in plastic and s.action is Primitive.PICK and dim is not Dimension.D3:
                 deformed.append(Step(Primitive.BEND if dim is Dimension.D1 else Primitive.FOLD, s.obj))
             deformed.append(s)
-            if s.obj in plastic and s.action is Primitive.PLACE and dim == "3D":
+            if s.obj in plastic and s.action is Primitive.PLACE and dim is Dimension.D3:
                 deformed.append(Step(Primitive.PUSH, s.obj))
         out["plastic deformed"] = deformed
     return out

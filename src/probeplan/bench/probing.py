@@ -25,7 +25,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-
 from ..dataset import ground_truth, lookalikes, paper_object, paper_objects
 from ..model import ObjectName, ProbeplanError, Property
 from .benchmark import Benchmark, Summary, SweepOptions, Table

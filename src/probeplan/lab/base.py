@@ -83,9 +83,9 @@ class CameraModel:
     def pixels_to_plane(self, uv: np.ndarray, z: float) -> np.ndarray:
         """The world points (N × 3) at height ``z`` seen at pixels ``uv`` (N × 2)."""
         uv = np.atleast_2d(np.asarray(uv, float))
-        T = np.asarray(self.world_to_camera)
+        T = self.T_array
         R, t = T[:3, :3], T[:3, 3]
-        rays = np.linalg.solve(np.asarray(self.K), np.column_stack([uv, np.ones(len(uv))]).T).T @ R
+        rays = np.linalg.solve(self.K_array, np.column_stack([uv, np.ones(len(uv))]).T).T @ R
         origin = -R.T @ t
         return origin + rays * ((z - origin[2]) / rays[:, 2:3])
 

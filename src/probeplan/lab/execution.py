@@ -45,6 +45,9 @@ from .spec import ObjectSpec
 from .world import CameraPose, camera_poses, light_poses, rng_for
 
 GRIPS = ("grip_a", "grip_b")
+#: What a step says when its grippers closed on too little; such a step looks again (Executor.relocate) before a retry.
+MISSED_ENDS = "the grippers did not close on both ends"
+MISSED_OBJECT = "the grippers found nothing to close on"
 
 
 def bin_geometry(cfg: dict) -> dict:
@@ -481,12 +484,10 @@ class Executor:
         near = self._cells(grid, t.position[0], t.position[1], (t.long_side / 2 + 0.05, t.short_side / 2 + 0.05),
                            yaw, table.shape)
         n, labels = cv2.connectedComponents(raised, connectivity=8)
-        best, overlap = 0, 0
-        for k in range(1, n):
-            here = int(np.count_nonzero((labels == k) & near))
-            if here > overlap:
-                best, overlap = k, here
-        if overlap < 4:
+        overlap = np.bincount(labels[near], minlength=n)       # cells of each raised region inside ``near``
+        overlap[0] = 0                                         # (region 0 is the bare table)
+        best = int(np.argmax(overlap))
+        if overlap[best] < 4:
             return False
         ii, jj = np.nonzero(labels == best)
         pts = np.column_stack([x0 + (ii + 0.5) * cell, y0 + (jj + 0.5) * cell]).astype(np.float32)
@@ -561,7 +562,7 @@ class Executor:
         if len(closed) < 2:
             self.release()
             self.park_all()
-            return False, "the grippers did not close on both ends"
+            return False, MISSED_ENDS
         a, b = self.pose["grip_a"].pos.copy(), self.pose["grip_b"].pos.copy()
         yaw = self.pose["grip_a"].yaw
         u = np.array([math.cos(yaw), math.sin(yaw), 0.0])
@@ -632,7 +633,7 @@ class Executor:
         while attempt <= max_retries:
             attempt += 1
             ok, note = self.shape(o, kind)
-            if ok or note != "the grippers did not close on both ends" or not self.relocate(o):
+            if ok or note != MISSED_ENDS or not self.relocate(o):
                 break
         if attempt > 1:
             note += f" (attempt {attempt}, after looking again where it lies)"
@@ -660,7 +661,7 @@ class Executor:
             if len(closed) < need:
                 self.release()
                 self.park_all()
-                return False, "the grippers found nothing to close on", False
+                return False, MISSED_OBJECT, False
             t = o.target
             self.held = Held(o.index, closed, self._footprint_from_world(self._rect(t), closed), t.height)
         grips = self.held.grips
@@ -1068,7 +1069,7 @@ class Executor:
                     ok, note, held = self.pick(o, slip)
                     if ok:
                         break
-                    if note == "the grippers found nothing to close on":
+                    if note == MISSED_OBJECT:
                         self.relocate(o)        # it may have been moved: look where it lies now
                 retries += attempt - 1
                 if attempt > 1:

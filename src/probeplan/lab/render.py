@@ -45,30 +45,23 @@ def _warm(width: int, height: int) -> None:
     try:
         import mujoco.egl as mjegl
         from mujoco.egl import egl_ext as EGL
-        from mujoco.rendering.classic import gl_context
 
-        context = gl_context.GLContext(width, height)
-        context.make_current()
+        _gl(width, height)                   # this thread's: _gl waits only for a warm-up of another thread
         model = mujoco.MjModel.from_xml_string(_WARM_UP_MODEL)
         data = mujoco.MjData(model)
         mujoco.mj_forward(model, data)
-        ctx = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_100.value)
-        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, ctx)
-        scene, cam = mujoco.MjvScene(model, maxgeom=10), mujoco.MjvCamera()
-        cam.type, cam.fixedcamid = mujoco.mjtCamera.mjCAMERA_FIXED, 0
-        mujoco.mjv_updateScene(model, data, mujoco.MjvOption(), None, cam, mujoco.mjtCatBit.mjCAT_ALL, scene)
-        mujoco.mjr_render(mujoco.MjrRect(0, 0, 64, 48), scene, ctx)
-        ctx.free()
+        renderer = ModelRenderer(model, 64, 48)
+        renderer.render(data, "c")
+        renderer.close()
         EGL.eglMakeCurrent(mjegl.EGL_DISPLAY, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
-        _context, _size = context, (width, height)
     except Exception:       # the renderer's own first use reports what is wrong, in one line
-        pass
+        _context, _size = None, (0, 0)
 
 
 def _gl(width: int, height: int):
     """The process's GL context, created on first use (creating one per model would cost far more)."""
     global _context, _size
-    if _warming is not None:
+    if _warming is not None and _warming is not threading.current_thread():
         _warming.join()
     if _context is None or _size[0] < width or _size[1] < height:
         try:

@@ -24,7 +24,6 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-
 from ..model import Dimension, ProbeplanError
 from ..fileio import load_yaml
 

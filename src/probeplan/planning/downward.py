@@ -32,6 +32,7 @@ SEARCH = {
 #: What a solved run guarantees, and what a run without a plan proves (unified-planning's status names).
 SOLVED = {"fast-downward-opt": "SOLVED_OPTIMALLY", "fast-downward": "SOLVED_SATISFICING"}
 NO_PLAN = {"fast-downward-opt": "UNSOLVABLE_PROVEN", "fast-downward": "UNSOLVABLE_INCOMPLETELY"}
+#: The code the driver passes on for a translator that crashed without saying why (its own exit code 1).
 TRANSLATE_CRITICAL_ERROR = 30
 #: Fast Downward's exit codes (https://www.fast-downward.org/ExitCodes) that are not a success.
 EXIT_STATUS = {10: "UNSOLVABLE_PROVEN", 11: "UNSOLVABLE_PROVEN", 12: "UNSOLVABLE_INCOMPLETELY",
@@ -97,4 +98,4 @@ def _translate(bin_dir: Path, domain: Path, problem: Path, sas_file: Path, cwd: 
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (str(bin_dir), os.environ.get("PYTHONPATH", "")) if p))
     code = subprocess.run([sys.executable, "-m", "fast_downward.translate", str(domain), str(problem),
                            "--sas-file", str(sas_file)], cwd=cwd, capture_output=True, env=env).returncode
-    return TRANSLATE_CRITICAL_ERROR if code == 1 else code    # 1: it crashed without saying why
+    return TRANSLATE_CRITICAL_ERROR if code == 1 else code

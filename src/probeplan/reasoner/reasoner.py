@@ -50,6 +50,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
+from ..fileio import BackgroundWrites
 from ..images import save_png
 from ..knowledge import Entry, KbPolicy, KnowledgeBase, Match, Provenance
 from ..knowledge.signature import fingerprint, fingerprint_similarity, visual_signature
@@ -196,37 +197,19 @@ def save_probe(record: ProbeRecord, directory: Path, title: str = "") -> ProbeFi
     return files
 
 
-class EvidenceWriter:
+class EvidenceWriter(BackgroundWrites):
     """Writes probes' files (:func:`save_probe`) on a thread of its own, while the robot goes on.
 
-    Encoding a probe's PNGs and drawing its plots take about a tenth of a second, most of it in
-    libraries that release Python's lock, and the next probe is mostly physics and rendering that
-    do too, so the two share the machine. :meth:`save` answers at once with where the files will be;
-    :meth:`wait` returns when they are all written, and raises the first write's error.
+    A probe's PNGs and plots take about a tenth of a second, and the next probe is mostly physics and
+    rendering, which release Python's lock too. :meth:`save` answers at once with where the files will be.
     """
 
     def __init__(self) -> None:
-        from concurrent.futures import ThreadPoolExecutor
-
-        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="probeplan-evidence")
-        self._pending: list = []
+        super().__init__("evidence")
 
     def save(self, record: ProbeRecord, directory: Path) -> ProbeFiles:
-        self._pending.append(self._pool.submit(save_probe, record, directory))
+        self.submit(save_probe, record, directory)
         return probe_files(record, directory)
-
-    def wait(self) -> None:
-        pending, self._pending = self._pending, []
-        errors = [e for e in (f.exception() for f in pending) if e is not None]
-        if errors:
-            raise errors[0]
-
-    def close(self) -> None:
-        """Wait for every write (:meth:`wait`) and end the thread."""
-        try:
-            self.wait()
-        finally:
-            self._pool.shutdown(wait=True)
 
 
 class PropertyReasoner:

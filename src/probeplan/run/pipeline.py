@@ -9,7 +9,6 @@ stage that asks for one, so a cassette replays a whole run.
 from __future__ import annotations
 
 import json
-import threading
 import time
 from functools import partial
 from pathlib import Path
@@ -22,7 +21,7 @@ from ..reasoner.namers import namers
 from ..reasoner.perception import prepare_perception
 from ..reasoner.perception.detectors import resolve_detector
 from ..reasoner.probing import probers
-from ..fileio import write_atomically
+from ..fileio import BackgroundWrites, write_atomically
 from ..images import save_png
 from ..planning import PlanningConfig, PlanningOutcome, solve
 from ..reasoner.reasoner import PropertyReasoner, Reasoning
@@ -123,9 +122,10 @@ def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[
             finally:
                 lab.close()
         timings.update(reasoning.timings)
-        # The views are written while the planner runs: encoding PNGs holds no lock Python needs, and the
-        # planner is mostly other processes (Fast Downward, the sandbox), so the two share the machine.
-        saving = _ViewSaver(reasoning, out)
+        # The views are written while the planner runs, which is mostly other processes (Fast Downward,
+        # the sandbox), so the two share the machine.
+        writes = BackgroundWrites("views")
+        saved = writes.submit(_save_views, reasoning, out)
         try:
             step = STEP_PLANNING
             task = reasoning.task(scene.instruction)
@@ -136,8 +136,11 @@ def _run(options: RunOptions, progress: Progress | None, lab_factory: Callable[[
             timings.update({k: v for k, v in outcome.timings.items() if k != "total"})
             plan_files = outcome.write(out / "plan")
         finally:
-            views = saving.files()            # waits for the views (and raises their write error, if any)
-            timings["save"] = timings.get("save", 0.0) + saving.seconds
+            planning_step, step = step, STEP_PROPERTIES      # views that cannot be written fail the step that took them
+            writes.close()
+            step = planning_step
+        views, seconds = saved.result()
+        timings["save"] = timings.get("save", 0.0) + seconds
     except ProbeplanError as e:
         if step == STEP_SETUP:
             raise                        # bad options: nothing was done yet
@@ -249,34 +252,9 @@ def _rounded(timings: dict[str, float]) -> dict[str, float]:
     return {k: round(v, 3) for k, v in timings.items()}
 
 
-class _ViewSaver:
-    """The run's views written to ``out/views`` on a thread of their own (see :func:`_save_views`)."""
-
-    def __init__(self, reasoning: Reasoning, out: Path) -> None:
-        self.seconds = 0.0
-        self._files: dict[str, str] = {}
-        self._error: BaseException | None = None
-        self._thread = threading.Thread(target=self._save, args=(reasoning, out), name="probeplan-views", daemon=True)
-        self._thread.start()
-
-    def _save(self, reasoning: Reasoning, out: Path) -> None:
-        t = time.perf_counter()
-        try:
-            self._files = _save_views(reasoning, out)
-        except BaseException as e:      # handed to the run's thread by files()
-            self._error = e
-        self.seconds = time.perf_counter() - t
-
-    def files(self) -> dict[str, str]:
-        self._thread.join()
-        if isinstance(self._error, ProbeplanError) and not hasattr(self._error, "stage"):
-            self._error.stage = STEP_PROPERTIES     # type: ignore[attr-defined]  # the step the views belong to
-        if self._error is not None:
-            raise self._error
-        return self._files
-
-
-def _save_views(reasoning: Reasoning, out: Path) -> dict[str, str]:
+def _save_views(reasoning: Reasoning, out: Path) -> tuple[dict[str, str], float]:
+    """The run's captures and annotated views as PNGs in ``out/views``: their paths, and the seconds it took."""
+    t = time.perf_counter()
     d = out / "views"
     files: dict[str, str] = {}
     p = reasoning.perception
@@ -285,7 +263,7 @@ def _save_views(reasoning: Reasoning, out: Path) -> dict[str, str]:
         files[f"background_{view}"] = str(save_png(d / f"background_{view}.png", reasoning.background.images[view]))
     for view, img in p.annotated("bb+graph", labels="name").items():
         files[f"annotated_{view}"] = str(save_png(d / f"{view}_annotated.png", img))
-    return files
+    return files, time.perf_counter() - t
 
 
 def _result(options: RunOptions, scene: LabScene, scene_source: str, kb_path: str, reasoning: Reasoning,

@@ -46,6 +46,7 @@ import numpy as np
 
 from ...lab.base import PHASES, VIEWS, ProbeRecord
 from ...model import Dimension, ProbeAction, ProbeplanError
+from ...segmentation import channel_planes
 
 
 @dataclass(frozen=True)
@@ -124,19 +125,9 @@ def end_effector_mask(img: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarr
     return m
 
 
-# The per-pixel arithmetic below works on one plane per colour channel and writes sums over the three
-# channels out, in the order a reduction adds them: the same numbers, several times faster than reducing
-# a last axis of length 3.
-
-
-def _planes(img: np.ndarray, offset: float = 0.0) -> np.ndarray:
-    """An H × W × 3 image as float32 channel planes (3 × H × W), plus ``offset``."""
-    return img.transpose(2, 0, 1).astype(np.float32, order="C") + np.float32(offset)
-
-
 def _chromaticity(img: np.ndarray) -> np.ndarray:
     """Colour with brightness divided out, as channel planes (3 × H × W; the three sum to 1)."""
-    f = _planes(img, 4.0)
+    f = channel_planes(img, 4.0)
     return f / (f[0] + f[1] + f[2])
 
 
@@ -180,7 +171,7 @@ def object_mask(img: np.ndarray, background: np.ndarray, table: np.ndarray, regi
     chromaticity and is rejected; a black object is caught by being darker
     than any shadow.
     """
-    I, B = _planes(img), _planes(background)
+    I, B = channel_planes(img), channel_planes(background)
     diff = _distance(I, B) / 255.0
     changed = diff > p.unchanged
     off_table = _distance(_chromaticity(img), table) > p.chroma

@@ -25,7 +25,6 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-
 from ...lab.base import ProbeFailed, ProbeRecord
 from ...model import ELASTIC_PROPERTY, Dimension, ObjectName, ProbeplanError, Property
 from .base import ProbeDecision, Prober
