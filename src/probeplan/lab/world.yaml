@@ -122,7 +122,7 @@ execution:
   # (degrees, 180 = still folded) before the grippers let go, so the wall holds the flap it springs open to;
   # or, where that leaves its top lower, along the bin's middle and opened to flat_release_angle, to lie across
   # the bin (a film wider than the bin lies tilted: flat_rise, m, is what it is taken to rise)
-  fold: {angle: 176.0, clearance: 0.004, wall_gap: 0.008, release_angle: 100.0, flat_release_angle: 35.0,
+  fold: {angle: 176.0, clearance: 0.004, wall_gap: 0.008, release_angle: 100.0, flat_release_angle: 25.0,
          flat_rise: 0.045}
   springy_torque: 0.05         # N m: a bend or fold whose moved gripper feels more than this is springy
   push: {force_limit: 22.0, speed: 0.06, depth_fraction: 0.6, hold: 0.3}
