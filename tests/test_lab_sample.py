@@ -196,16 +196,11 @@ def test_bench_lab_times_a_generated_set_and_names_failed_probes(cli, tmp_path):
     assert p["meets_target"] is False
 
 
-def test_a_spec_painted_like_the_robot_is_refused_and_the_table_has_no_such_colour():
+def test_the_generator_keeps_its_colours_off_the_robot_paint():
     from probeplan.lab.ranges import colour_too_close_to_robot
 
-    spec = parse_spec({"geometry": {"shape": "box", "size": [0.05, 0.05, 0.05]},
-                       "appearance": {"rgba": [0.2, 0.55, 0.85, 1]},        # hue 208°: taken for the robot's cyan
-                       "material": {"young_modulus": 1e4, "mass": 0.004}}, "blue.yaml", "blue")
-    with pytest.raises(UnsupportedSpec) as e:
-        check_supported(spec)
-    assert str(e.value).startswith("blue.yaml: field 'appearance.rgba'") and "\n" not in str(e.value)
-    # a deep blue (the paper's hard cylinder), a white, a pale grey-blue are fine
+    assert colour_too_close_to_robot([0.2, 0.55, 0.85, 1])              # hue 208°: the paint finds it as the robot
+    # a deep blue (the paper's hard cylinder), a white, a pale grey-blue are not
     for rgba in ([0.1, 0.25, 0.8, 1], [0.95, 0.95, 0.93, 1], [0.85, 0.9, 0.95, 0.55]):
         assert not colour_too_close_to_robot(rgba)
     assert not any(colour_too_close_to_robot(c) for m in materials_table()["materials"].values() for c in m["colours"])

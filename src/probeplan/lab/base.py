@@ -192,6 +192,11 @@ class ProbeRecord:
     table_height: float
     frames: list[ProbeFrame] = field(default_factory=list)
     strength: float = 1.0                     # how firm the probe was, relative to the standard one (Lab.probe)
+    #: phase → view → where the robot itself is in that capture (bool, the image's size): its own model, posed
+    #: by its joint readings and projected into the calibrated camera, as robots filter themselves out of what
+    #: they see. Optional: without it the prober finds the robot by its paint, so an object of that colour
+    #: would be taken for the robot.
+    robot_masks: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
 
 
 @dataclass

@@ -41,6 +41,7 @@ from .base import CameraModel, ExecutionRecord, ObjectOutcome, ProbeTarget, Step
 from .geometry import deformable_model, whole_geom
 from .mjcf import (CONTACT_SOLREF, GRASP_SOLREF, GROUP_OBJECT, GROUP_ROBOT, PAD_CONTYPE, Xml, _assemble,
                    FLEX_SOLIMP, _bin, _environment, add_object, f)
+from .ranges import timestep_for
 from .spec import ObjectSpec
 from .world import CameraPose, camera_poses, light_poses, rng_for
 
@@ -180,7 +181,9 @@ class Executor:
         for g in GRIPS:
             x.equality.append(f'<weld name="hold_{g}" body1="{g}" body2="obj0_b0" active="false" '
                               f'solref="{GRASP_SOLREF}" solimp="0.99 0.9999 0.001"/>')
-        xml = _assemble("execution", x, img["width"], img["height"], sim["timestep"], cfg["ambient"])
+        # the shortest step any of the objects needs (a rod that snaps back fast when let go: ranges.timestep_for)
+        dt = min([timestep_for(s, cfg) for s in specs] + [float(sim["timestep"])])
+        xml = _assemble("execution", x, img["width"], img["height"], dt, cfg["ambient"])
         # objects at rest sleep (MuJoCo skips them) until something touches them
         xml = xml.replace('cone="elliptic"/>', f'cone="elliptic" sleep_tolerance="{float(self.ex["sleep_tolerance"]):g}">'
                                                '<flag sleep="enable"/></option>', 1)

@@ -42,17 +42,19 @@ MATERIAL_RANGE = (
     ("friction", 0.1, 2.0, ""),
 )
 DENSITY_RANGE = (5.0, 20000.0)
-#: The robot is painted one colour that no object may have (perception and the prober leave its pixels out): a
-#: saturated object colour at most this many degrees of hue from the robot's paint is refused. Lit and shaded, a
-#: blue of hue 208-213° was masked out as the robot at the station (the robot's band there is 168-205°).
+#: The robot is painted cyan. The lab's probe records say where the robot is in every capture (its own model
+#: drawn into the cameras, ``ProbeRecord.robot_masks``), so an object may have any colour; only a record without
+#: them makes the prober find the robot by its paint. The object generator still keeps its colours this many
+#: degrees of hue from the paint (lit and shaded, a blue of hue 208-213° was masked out as the robot by paint).
 ROBOT_HUE_CLEARANCE = 28.0
 MIN_SATURATION_NEAR_ROBOT = 0.3
 
 
 #: An elastic rod let go from the bend snaps back at most this many of its own radii per time step: a springy, thin,
 #: light rod that snaps back faster passes through the table or whips off it in the simulation (nylon line,
-#: fibreglass rods and spring-steel wire under 3 mm all did, at 7-120 m/s).
-MAX_SNAP_RADII = 1.0
+#: fibreglass rods and spring-steel wire under 3 mm all did, at 7-120 m/s). Such a rod is simulated with a
+#: shorter time step (:func:`timestep_for`), down to the world's step divided by this:
+MAX_STEP_DIVISION = 8
 
 
 class UnsupportedSpec(ProbeRefused):
@@ -119,7 +121,6 @@ def check_supported(spec: ObjectSpec) -> None:
         v = getattr(m, fld)
         if not lo <= v <= hi:
             raise _refuse(spec, f"material.{fld}", v, lo, hi, unit)
-    _check_colour(spec)
     if g.shape == "rod" and not m.rigid:
         _check_snap(spec)
     rho = m.mass / volume(spec)
@@ -144,49 +145,62 @@ def robot_hue() -> float:
 
 
 def colour_too_close_to_robot(rgba) -> bool:
-    """Whether an object of this colour would be taken for the robot (saturated, hue near the robot's paint)."""
+    """Whether an object of this colour would be taken for the robot by its paint (saturated, hue near it)."""
     h, sat = _hue_saturation(rgba)
     gap = abs((h - robot_hue() + 180.0) % 360.0 - 180.0)
     return sat >= MIN_SATURATION_NEAR_ROBOT and gap <= ROBOT_HUE_CLEARANCE
 
 
-def _check_colour(spec: ObjectSpec) -> None:
-    rgba = spec.appearance.rgba
-    if colour_too_close_to_robot(rgba):
-        h, _ = _hue_saturation(rgba)
-        ref = robot_hue()
-        raise UnsupportedSpec(f"{spec.source or spec.name}: field 'appearance.rgba' has hue {h:.0f} deg, within "
-                              f"{ROBOT_HUE_CLEARANCE:g} deg of the robot's own paint (hue {ref:.0f} deg), which the "
-                              f"cameras leave out as the robot; the lab's supported range is saturation under "
-                              f"{MIN_SATURATION_NEAR_ROBOT:g} or hue outside {ref - ROBOT_HUE_CLEARANCE:.0f}-"
-                              f"{ref + ROBOT_HUE_CLEARANCE:.0f} deg (docs/lab.md)")
-
-
-def _check_snap(spec: ObjectSpec) -> None:
-    """Refuse an elastic rod that the bend leaves with more stored energy than the lab can let go of.
+def snap_speed(spec: ObjectSpec, cfg: dict | None = None) -> float:
+    """How fast an elastic rod let go from the bend snaps back, m/s (0 for anything that does not).
 
     The bend turns the rod by the bend angle and recover undoes part of it; the rod is let go still bent by
     theta. Bent uniformly it stores U = E I theta^2 / (2 L) and snaps back at about v = sqrt(2 U / m). A rod
-    that yields in the bend keeps most of the bend and stores far less; it is not checked.
+    that yields in the bend keeps most of the bend and stores far less, and one too stiff for the arm to bend
+    barely deflects: neither snaps.
     """
     from .world import world_config
 
-    cfg = world_config()
-    bend = cfg["actions"]["bend"]
-    dt = float(cfg["simulation"]["timestep"])
     g, m = spec.geometry, spec.material
+    if g.shape != "rod" or m.rigid:
+        return 0.0
+    cfg = cfg or world_config()
+    bend = cfg["actions"]["bend"]
     theta = math.radians(float(bend["angle"])) * (1 - float(bend["recover_fraction"]))
     total = math.radians(float(bend["angle"]))
     if m.yield_strain > 0 and g.diameter * total / (2 * g.length) > m.yield_strain:
-        return                                         # it yields: a plastic rod keeps its bend
+        return 0.0
     inertia = math.pi * g.diameter ** 4 / 64
     arm = cfg["end_effector"]["moving"]
     if m.young_modulus * inertia * total / g.length > float(arm["max_force"]) * g.length + float(arm["max_torque"]):
-        return                                         # too stiff for the arm to bend: it barely deflects
-    v = theta * math.sqrt(m.young_modulus * inertia / (m.mass * g.length))
-    v_max = MAX_SNAP_RADII * g.diameter / 2 / dt
+        return 0.0
+    return theta * math.sqrt(m.young_modulus * inertia / (m.mass * g.length))
+
+
+def timestep_for(spec: ObjectSpec, cfg: dict | None = None) -> float:
+    """The time step the lab simulates ``spec`` with: the world's, or shorter for a rod that snaps back fast,
+    so that it moves at most its radius per step (never shorter than the world's / MAX_STEP_DIVISION)."""
+    from .world import world_config
+
+    cfg = cfg or world_config()
+    dt = float(cfg["simulation"]["timestep"])
+    v = snap_speed(spec, cfg)
+    if v <= 0.0:
+        return dt
+    return max(min(dt, spec.geometry.diameter / 2 / v), dt / MAX_STEP_DIVISION)
+
+
+def _check_snap(spec: ObjectSpec) -> None:
+    """Refuse an elastic rod that snaps back faster than even the shortest time step can follow."""
+    from .world import world_config
+
+    cfg = world_config()
+    dt = float(cfg["simulation"]["timestep"]) / MAX_STEP_DIVISION
+    g, m = spec.geometry, spec.material
+    v = snap_speed(spec, cfg)
+    v_max = g.diameter / 2 / dt
     if v > v_max:
-        e_max = (v_max / theta) ** 2 * m.mass * g.length / inertia
+        e_max = m.young_modulus * (v_max / v) ** 2
         raise UnsupportedSpec(f"{spec.source or spec.name}: field 'material.young_modulus' = {m.young_modulus:g} Pa makes this "
                               f"{g.diameter * 1000:g} mm elastic rod snap back at {v:.1f} m/s when let go, more than its "
                               f"radius per {dt * 1000:g} ms step; the lab's supported range for it is 1000 Pa to "

@@ -91,6 +91,13 @@ class ModelRenderer:
     def render(self, data: mujoco.MjData, camera: str, hidden_groups: tuple[int, ...] = (),
                scale: float = 1.0) -> np.ndarray:
         """The camera's image; ``scale`` < 1 renders a smaller one (e.g. 0.5: half the width and height)."""
+        rect = self._draw(data, camera, hidden_groups, scale)
+        img = np.empty((rect.height, rect.width, 3), np.uint8)
+        mujoco.mjr_readPixels(img, None, rect, self._ctx)
+        return np.ascontiguousarray(img[::-1])
+
+    def _draw(self, data: mujoco.MjData, camera: str, hidden_groups: tuple[int, ...], scale: float = 1.0):
+        """Draw the camera's view into the offscreen buffer; the rectangle drawn."""
         _gl(self.width, self.height)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._ctx)
         opt = mujoco.MjvOption()
@@ -107,13 +114,19 @@ class ModelRenderer:
         if scale != 1.0:
             rect = mujoco.MjrRect(0, 0, max(1, int(self.width * scale)), max(1, int(self.height * scale)))
         mujoco.mjr_render(rect, self._scene, self._ctx)
-        img = np.empty((rect.height, rect.width, 3), np.uint8)
-        mujoco.mjr_readPixels(img, None, rect, self._ctx)
-        return np.ascontiguousarray(img[::-1])
+        return rect
 
     def render_depth(self, data: mujoco.MjData, camera: str, hidden_groups: tuple[int, ...] = ()) -> np.ndarray:
         """Distance along the camera's axis to the nearest surface per pixel (metres), as a depth camera measures."""
-        self.render(data, camera, hidden_groups)
+        self._draw(data, camera, hidden_groups)
+        return self._read_depth()
+
+    def render_rgbd(self, data: mujoco.MjData, camera: str, hidden_groups: tuple[int, ...] = ()) -> tuple[np.ndarray, np.ndarray]:
+        """The camera's image and its depth (as :meth:`render_depth`), from one drawing of the scene."""
+        return self.render(data, camera, hidden_groups), self._read_depth()
+
+    def _read_depth(self) -> np.ndarray:
+        """The depth of what was drawn last, in metres along the camera's axis."""
         depth = np.empty((self.height, self.width), np.float32)
         mujoco.mjr_readPixels(None, depth, self._rect, self._ctx)
         m = self.model

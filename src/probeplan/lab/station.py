@@ -19,7 +19,7 @@ from ..model import ProbeAction
 from .base import PHASES, ProbeFailed, ProbeFrame, ProbeRecord, ProbeTarget
 from .flex import FlexModel, flex_model, grasp_region
 from .geometry import ObjectModel, deformable_model
-from .mjcf import EE_JOINTS, GROUP_OBJECT, GROUP_ROBOT, station_xml
+from .mjcf import EE_JOINTS, GROUP_ENV, GROUP_HIDDEN, GROUP_OBJECT, GROUP_ROBOT, station_xml
 from .motion import Plan, Pose, grasp_layout, motion_plan
 from .sensing import SensingRecorder, locate_on_table
 from .spec import ObjectSpec
@@ -33,6 +33,9 @@ FRAME_SCALE = 0.5
 FRAME_VIEWS = {ProbeAction.BEND: ("side", "top"), ProbeAction.FOLD: ("side", "top"), ProbeAction.PUSH: ("side",)}
 #: Parts of one object overlapping by more than this at t = 0 make a model that cannot be built.
 BUILD_OVERLAP = 0.0005
+#: The robot's own surface counts as seen where it is at most this much farther than the nearest surface (m):
+#: where a gripper holds or a pad presses the object, both are at the same depth within a few millimetres.
+ROBOT_DEPTH_TOLERANCE = 0.002
 
 
 class Station:
@@ -42,11 +45,14 @@ class Station:
                  frames: int = 0):
         import mujoco
 
-        from .ranges import check_supported
+        from .ranges import check_supported, timestep_for
         from .render import ModelRenderer
         from .mjcf import compile_model
 
         check_supported(spec)        # a spec outside the supported range is refused before anything is built
+        dt = timestep_for(spec, cfg)
+        if dt != cfg["simulation"]["timestep"]:
+            cfg = {**cfg, "simulation": {**cfg["simulation"], "timestep": dt}}
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
         self.frames = max(0, int(frames))        # frames to record over the probe (0: none)
         self._stopped: Pose | None = None       # where a force-limited motion stopped, once it has
@@ -241,6 +247,22 @@ class Station:
     def _render(self, hidden=()) -> dict[str, np.ndarray]:
         return {v: self.renderer.render(self.data, v, hidden_groups=hidden) for v in self.cameras}
 
+    def _capture(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """Per view, the image, and the pixels where the robot itself is seen in it: its own geometry, nearer
+        than anything else there.
+
+        The second is what a real robot gets by drawing its kinematic model, posed by its joint readings, into
+        its calibrated cameras (keeping only what is not hidden behind the scene): it never looks at the object
+        for it.
+        """
+        images, robot_masks = {}, {}
+        for v in self.cameras:
+            images[v], scene = self.renderer.render_rgbd(self.data, v)
+            robot = self.renderer.render_depth(self.data, v, hidden_groups=(GROUP_ENV, GROUP_OBJECT, GROUP_HIDDEN))
+            far = float(robot.max())
+            robot_masks[v] = (robot < far - 1e-3) & (robot <= scene + ROBOT_DEPTH_TOLERANCE)
+        return images, robot_masks
+
     def run(self) -> ProbeRecord:
         import mujoco
 
@@ -251,6 +273,7 @@ class Station:
         every = max(1, int(round(0.01 / dt)))           # sensing at 100 Hz
         recorder = SensingRecorder()
         images: dict[str, dict[str, np.ndarray]] = {}
+        robot_masks: dict[str, dict[str, np.ndarray]] = {}
         background: dict[str, np.ndarray] = {}
         other = "ee_b" if plan.acting == "ee_a" else "ee_a"
         t, step = 0.0, 0
@@ -290,7 +313,7 @@ class Station:
             self._check(t)
             if seg.phase == "settle":
                 self._keep_state("before")
-                images["before"] = self._render()
+                images["before"], robot_masks["before"] = self._capture()
                 background = self._render(hidden=(GROUP_OBJECT, GROUP_ROBOT))  # the empty station
                 # look where the object lies before reaching for it; the robot knows where its own arms
                 # are, so it leaves them out of the picture it locates the object in
@@ -302,12 +325,13 @@ class Station:
                     segments = list(plan.segments[1:])
             elif seg.phase == "hold":
                 self._keep_state("during")
-                images["during"] = self._render()
+                images["during"], robot_masks["during"] = self._capture()
         self._keep_state("after")
-        images["after"] = self._render()
+        images["after"], robot_masks["after"] = self._capture()
         sensing = recorder.series(plan.deform_travel)
         record = ProbeRecord(self.action, self.target, {ph: images[ph] for ph in PHASES}, background,
                              dict(self.cameras), sensing, sim_time_s=t, wall_time_s=time.perf_counter() - wall0,
-                             table_height=self.table_h, frames=frames)
+                             table_height=self.table_h, frames=frames,
+                             robot_masks={ph: robot_masks[ph] for ph in PHASES})
         self.renderer.close()
         return record

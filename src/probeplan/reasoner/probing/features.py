@@ -118,11 +118,7 @@ def end_effector_mask(img: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarr
     h = hsv[..., 0].astype(np.float32) * 2.0
     s = hsv[..., 1].astype(np.float32) / 255.0
     v = hsv[..., 2].astype(np.float32) / 255.0
-    m = (h >= p.ee_hue[0]) & (h <= p.ee_hue[1]) & (s >= p.ee_saturation) & (v >= p.ee_value)
-    if p.ee_grow_px > 0:
-        k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * p.ee_grow_px + 1, 2 * p.ee_grow_px + 1))
-        m = cv2.dilate(m.astype(np.uint8), k) > 0
-    return m
+    return grown((h >= p.ee_hue[0]) & (h <= p.ee_hue[1]) & (s >= p.ee_saturation) & (v >= p.ee_value), p)
 
 
 def _chromaticity(img: np.ndarray) -> np.ndarray:
@@ -161,15 +157,25 @@ def empty_station(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.nd
     return cv2.inpaint(background, ee.astype(np.uint8), 5, cv2.INPAINT_TELEA)
 
 
+def grown(mask: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
+    """``mask`` grown by ``p.ee_grow_px`` pixels, to cover the robot's blended edges."""
+    if p.ee_grow_px <= 0:
+        return mask
+    k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * p.ee_grow_px + 1, 2 * p.ee_grow_px + 1))
+    return cv2.dilate(mask.astype(np.uint8), k) > 0
+
+
 def object_mask(img: np.ndarray, background: np.ndarray, table: np.ndarray, region: np.ndarray | None = None,
-                p: SilhouetteParams = PARAMS) -> np.ndarray:
+                p: SilhouetteParams = PARAMS, robot: np.ndarray | None = None) -> np.ndarray:
     """Pixels of the object: changed from the empty station, not table-coloured, not the robot.
 
     ``background`` is the empty station with its arms painted out
     (:func:`empty_station`). A shadow, or table no longer shaded by a moved
     arm, only changes the table's brightness, so it keeps the table's
     chromaticity and is rejected; a black object is caught by being darker
-    than any shadow.
+    than any shadow. ``robot`` is where the robot's own model says it is in
+    this capture (the record's ``robot_masks``); without it the robot is
+    found by its paint (:func:`end_effector_mask`).
     """
     I, B = channel_planes(img), channel_planes(background)
     diff = _distance(I, B) / 255.0
@@ -179,7 +185,7 @@ def object_mask(img: np.ndarray, background: np.ndarray, table: np.ndarray, regi
     lum_b = (B[0] + B[1] + B[2]) / 3 + 1.0
     # darker than any shadow, where the station itself is lit (the side view's sky is black already)
     very_dark = ((lum_i / lum_b) < p.darker) & (lum_b > 30.0)
-    m = changed & (off_table | very_dark) & ~end_effector_mask(img, p)
+    m = changed & (off_table | very_dark) & ~(grown(robot, p) if robot is not None else end_effector_mask(img, p))
     if region is not None:
         m &= region
     m = cv2.morphologyEx(m.astype(np.uint8), cv2.MORPH_OPEN, np.ones((2, 2), np.uint8))
@@ -356,7 +362,12 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
             if img is None:
                 raise ProbeplanError(f"probe record: no {phase} image from the {view} camera")
             img = _check_image(img, f"the {phase} {view} image", bg.shape)
-            sil[view][phase] = silhouette(object_mask(img, bg, table, region, p))
+            robot = record.robot_masks.get(phase, {}).get(view)
+            if robot is not None and np.shape(robot) != img.shape[:2]:
+                raise ProbeplanError(f"probe record: the robot's mask of the {phase} {view} image is "
+                                     f"{np.shape(robot)}, not the image's {img.shape[:2]}")
+            sil[view][phase] = silhouette(object_mask(img, bg, table, region, p,
+                                                      robot=None if robot is None else np.asarray(robot, bool)))
         if sil[view]["before"].area_px < p.min_object_px:
             raise ProbeplanError(f"probe record: no object visible in the before {view} image "
                                  f"({sil[view]['before'].area_px} object pixels)")
