@@ -182,7 +182,7 @@ class Executor:
             x.equality.append(f'<weld name="hold_{g}" body1="{g}" body2="obj0_b0" active="false" '
                               f'solref="{GRASP_SOLREF}" solimp="0.99 0.9999 0.001"/>')
         # the shortest step any of the objects needs (a rod that snaps back fast when let go: ranges.timestep_for)
-        dt = min([timestep_for(s, cfg) for s in specs] + [float(sim["timestep"])])
+        dt = min((timestep_for(s, cfg) for s in specs), default=float(sim["timestep"]))
         xml = _assemble("execution", x, img["width"], img["height"], dt, cfg["ambient"])
         # objects at rest sleep (MuJoCo skips them) until something touches them
         xml = xml.replace('cone="elliptic"/>', f'cone="elliptic" sleep_tolerance="{float(self.ex["sleep_tolerance"]):g}">'

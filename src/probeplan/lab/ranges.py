@@ -50,10 +50,10 @@ ROBOT_HUE_CLEARANCE = 28.0
 MIN_SATURATION_NEAR_ROBOT = 0.3
 
 
-#: An elastic rod let go from the bend snaps back at most this many of its own radii per time step: a springy, thin,
-#: light rod that snaps back faster passes through the table or whips off it in the simulation (nylon line,
-#: fibreglass rods and spring-steel wire under 3 mm all did, at 7-120 m/s). Such a rod is simulated with a
-#: shorter time step (:func:`timestep_for`), down to the world's step divided by this:
+#: An elastic rod let go from the bend that snaps back more than its own radius per time step passes through the
+#: table or whips off it in the simulation (nylon line, fibreglass rods and spring-steel wire under 3 mm all did
+#: with the 2 ms step, at 7-120 m/s). Such a rod is simulated with a shorter step (:func:`timestep_for`), down to
+#: the world's step divided by this; one that would need less is refused.
 MAX_STEP_DIVISION = 8
 
 

@@ -125,12 +125,16 @@ class ModelRenderer:
         """The camera's image and its depth (as :meth:`render_depth`), from one drawing of the scene."""
         return self.render(data, camera, hidden_groups), self._read_depth()
 
+    @property
+    def far(self) -> float:
+        """The far clipping distance (m): the depth of a pixel where nothing was drawn."""
+        return float(self.model.vis.map.zfar * self.model.stat.extent)
+
     def _read_depth(self) -> np.ndarray:
         """The depth of what was drawn last, in metres along the camera's axis."""
         depth = np.empty((self.height, self.width), np.float32)
         mujoco.mjr_readPixels(None, depth, self._rect, self._ctx)
-        m = self.model
-        near, far = m.vis.map.znear * m.stat.extent, m.vis.map.zfar * m.stat.extent
+        near, far = self.model.vis.map.znear * self.model.stat.extent, self.far
         return np.ascontiguousarray((near / (1.0 - depth.astype(np.float64) * (1.0 - near / far)))[::-1])
 
     def close(self) -> None:

@@ -256,11 +256,11 @@ class Station:
         for it.
         """
         images, robot_masks = {}, {}
+        nothing = self.renderer.far - 1e-3                 # nearer than this, something of the robot was drawn
         for v in self.cameras:
             images[v], scene = self.renderer.render_rgbd(self.data, v)
             robot = self.renderer.render_depth(self.data, v, hidden_groups=(GROUP_ENV, GROUP_OBJECT, GROUP_HIDDEN))
-            far = float(robot.max())
-            robot_masks[v] = (robot < far - 1e-3) & (robot <= scene + ROBOT_DEPTH_TOLERANCE)
+            robot_masks[v] = (robot < nothing) & (robot <= scene + ROBOT_DEPTH_TOLERANCE)
         return images, robot_masks
 
     def run(self) -> ProbeRecord:

@@ -60,8 +60,9 @@ class SilhouetteParams:
     darker: float = 0.30
     #: Plain colour distance from the empty station (0–1) below which a pixel is unchanged.
     unchanged: float = 0.035
-    #: End-effector colour: hue band (degrees), minimum saturation and value. The robot's own paint is cyan,
-    #: a colour no object of the library has; edge pixels are caught by growing the mask.
+    #: End-effector colour, for a record without the robot's own masks: hue band (degrees), minimum saturation
+    #: and value of the robot's cyan paint (an object of that colour is then taken for the robot). Edge pixels,
+    #: of either mask, are caught by growing it.
     ee_hue: tuple[float, float] = (168.0, 205.0)
     ee_saturation: float = 0.35
     ee_value: float = 0.10
@@ -134,24 +135,27 @@ def _distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
 
 
-def table_chromaticity(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
-    """The table's colour, brightness divided out: the median chromaticity of the empty station's saturated pixels."""
+def table_chromaticity(background: np.ndarray, p: SilhouetteParams = PARAMS, robot: np.ndarray | None = None) -> np.ndarray:
+    """The table's colour, brightness divided out: the median chromaticity of the empty station's saturated pixels
+    (``robot``: its parked arms, :func:`end_effector_mask` of it unless given)."""
     chroma = _chromaticity(background)
     hsv = cv2.cvtColor(background, cv2.COLOR_RGB2HSV)
-    table = (hsv[..., 1] > 90) & (hsv[..., 2] > 40) & ~end_effector_mask(background, p)
+    robot = end_effector_mask(background, p) if robot is None else robot
+    table = (hsv[..., 1] > 90) & (hsv[..., 2] > 40) & ~robot
     if table.sum() < 0.05 * table.size:
         raise ProbeplanError("probe record: the empty-station image shows no table (too few table-coloured pixels)")
     # a thinned sample of the table is plenty for a median, and much faster
     return np.array([np.median(c[table][::7]) for c in chroma], np.float32)
 
 
-def empty_station(background: np.ndarray, p: SilhouetteParams = PARAMS) -> np.ndarray:
-    """The empty station with its parked end effectors painted out (from the surrounding table or sky).
+def empty_station(background: np.ndarray, p: SilhouetteParams = PARAMS, robot: np.ndarray | None = None) -> np.ndarray:
+    """The empty station with its parked end effectors (``robot``, found by paint unless given) painted out, from
+    the surrounding table or sky.
 
     The arms move during a probe; where a parked arm stood, a later capture
     shows whatever is behind it, which must not count as a change.
     """
-    ee = end_effector_mask(background, p)
+    ee = end_effector_mask(background, p) if robot is None else robot
     if not ee.any():
         return background
     return cv2.inpaint(background, ee.astype(np.uint8), 5, cv2.INPAINT_TELEA)
@@ -352,8 +356,9 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
         if view not in record.background or view not in record.cameras:
             raise ProbeplanError(f"probe record: no empty-station image or camera for the {view} view")
         raw_bg = _check_image(record.background[view], f"the empty-station {view} image")
-        table = table_chromaticity(raw_bg, p)
-        bg = empty_station(raw_bg, p)
+        parked = end_effector_mask(raw_bg, p)             # the empty station's parked arms, if it shows any
+        table = table_chromaticity(raw_bg, p, parked)
+        bg = empty_station(raw_bg, p, parked)
         # seen from above, only the table can hold the object; from the side it may stand up into the sky
         region = table_region(raw_bg, table, p) if view == "top" else None
         sil[view] = {}
