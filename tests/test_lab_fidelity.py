@@ -93,3 +93,39 @@ def test_the_fidelity_judge_tells_a_fold_kept_from_one_undone():
     assert judge("foldable", undone_fold) == "" and judge("foldable", kept_fold) != ""
     assert "rigid object changed" in judge("rigid", Fidelity("push", 0.05, 0.04, 0.05))
     assert "changed only" in judge("compressible", Fidelity("push", 0.05, 0.049, 0.05))
+
+
+def test_a_block_wider_than_the_pad_is_pressed_where_the_pad_is():
+    # A 10 cm clay block (5 kPa yield): the pad's 22 N over the whole 100 cm² section is 2.2 kPa and would not
+    # yield it; under a real pad the load stays near the pad, and the block keeps a dent.
+    spec = load_spec_file(library_dir() / "variants" / "clay_big.yaml")
+    sy = spec.material.young_modulus * spec.material.yield_strain
+    whole = spec.geometry.size[0] * spec.geometry.size[1]
+    assert 22.0 / whole < sy
+    _, fid = probe_with_state(spec, seed=1)
+    assert fid.change_during > 0.1 * fid.before      # dented by more than a tenth of its height
+    assert fid.kept > 0.8                            # and the dent stays
+
+
+def test_the_load_under_a_pad_spreads_with_depth_up_to_the_whole_section():
+    from probeplan.lab.geometry import loaded_area
+
+    r = 0.018
+    assert loaded_area(0.01, None, 0.02) == 0.01                      # no pad: the whole section
+    assert loaded_area(0.0004, r, 0.0) == 0.0004                      # narrower than the pad: all of it
+    shallow, deep = loaded_area(0.01, r, 0.005), loaded_area(0.01, r, 0.03)
+    assert shallow == pytest.approx(3.14159 * 0.023 ** 2, rel=1e-4) and shallow < deep < 0.01
+    assert loaded_area(0.01, r, 0.5) == 0.01                          # deep down the cone is wider than the block
+
+
+def test_solid_springs_are_softer_only_where_the_section_is_wider_than_the_load_cone():
+    big = load_spec_file(library_dir() / "variants" / "clay_big.yaml")
+    whole = [b.joint.stiffness for b in geometry._solid(big, 4).bodies if b.joint]
+    pressed = [b.joint.stiffness for b in geometry._solid(big, 4, press_radius=0.018).bodies if b.joint]
+    # 5 cm down the cone is wider than the 10 cm block; 3 and 1 cm down it is not
+    assert pressed[0] == whole[0] and all(p < w for p, w in zip(pressed[1:], whole[1:]))
+    assert pressed[2] < pressed[1] < pressed[0]      # the top spring, nearest the pad, carries the least area
+    dough = everyday("lookalike_dough")              # a 6 cm cylinder: the cone is wider than it deep down
+    a = [b.joint.stiffness for b in geometry._solid(dough, 4).bodies if b.joint]
+    b = [b.joint.stiffness for b in geometry._solid(dough, 4, press_radius=0.018).bodies if b.joint]
+    assert b[0] == a[0] and b[-1] < a[-1]

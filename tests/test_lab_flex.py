@@ -54,8 +54,10 @@ def test_the_examples_are_flex_objects_of_every_flex_kind_with_their_labels_apar
     assert all(s.material.model == "flex" for s in specs)
     assert {s.geometry.shape for s in specs} >= {"sheet", "disc", "box", "cylinder"}
     assert {TRUTH[n] for n in NAMES} == {Property.FOLDABLE, Property.COMPRESSIBLE, Property.PLASTIC}
-    # the bundled chain library is untouched: none of its specs uses the flex model
-    assert all(resolve_spec(n).material.model == "chain" for n in library_names())
+    # the bundled chain library is untouched: none of its specs is simulated with the flex model
+    from probeplan.lab.ranges import simulated_model
+
+    assert all(simulated_model(resolve_spec(n)) == "chain" for n in library_names())
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -148,6 +148,7 @@ def probe_cmd(
 ) -> None:
     """Probe one object at the probing station: deform, recover, and capture before / during / after."""
     from ..lab import physics_log
+    from ..lab.ranges import simulated_model
     from ..lab.simulator import probe_spec
     from ..outputs import OutputFolder
     from ..lab.spec import load_spec_file, resolve_spec
@@ -164,6 +165,7 @@ def probe_cmd(
     with OutputFolder(out, command="probe", force=force):
         record = probe_spec(spec, act, seed=seed, label=obj or spec.name, frames=frames)
         result = save_probe(record, out, obj or spec.name, spec.name)
+        result["simulated_as"] = simulated_model(spec)      # the material model the lab used: chain or flex
         if decide:
             result["decision"] = decide_probe(record, spec.dimension)
         result["physics_warnings"] = physics_log.take()

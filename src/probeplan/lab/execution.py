@@ -146,6 +146,9 @@ class Executor:
         t = cfg["table"]
         _environment(x, t, all_cams, lights, t["rgba"], t["friction"])
         _bin(x, cfg["bin"], table_h)
+        # Solids carry their load over their whole section here: in the bin what is laid on a solid presses far
+        # more of it than the pad does (the probing station's load cone, geometry.loaded_area, would make a sponge
+        # under a sheet give way too far; with it a packed cloth stood 72 mm out and one run became unstable).
         self.models = [deformable_model(s, sim["rod_segments"], sim["sheet_strips"], sim["solid_layers"]) for s in specs]
         self.body_names: list[list[str]] = []
         for i, (spec, om, lo) in enumerate(zip(specs, self.models, laid)):

@@ -11,8 +11,9 @@ bending for rods and sheets, uniaxial compression for solids):
   I = π d⁴ / 64, and a joint yields past θ_y = 2 ε_y ℓ / d (outer-fibre strain);
 - a sheet or disc: strips along x joined by hinges about y; k = E·(w t³ / 12) / ℓ,
   θ_y = 2 ε_y ℓ / t, with w the strip width at the joint;
-- a solid: horizontal layers joined by vertical slides; k = E·A / h with A the
-  cross-section at the joint, yielding past ε_y·h.
+- a solid: horizontal layers joined by vertical slides; k = E·A / h, yielding
+  past ε_y·h, with A the cross-section at the joint or, for a solid wider than
+  what presses it, the part of it that carries the load (:func:`loaded_area`).
 
 Yield uses MuJoCo's native ideal elasto-plastic joint springs (``springyield``):
 past the threshold the spring's rest position moves, so the change stays.
@@ -282,7 +283,21 @@ def _sheet(spec: ObjectSpec, n: int) -> ObjectModel:
     return ObjectModel(bodies, self_collide=True, extents=g.extents())
 
 
-def _solid(spec: ObjectSpec, n: int) -> ObjectModel:
+def loaded_area(section: float, press_radius: float | None, depth: float) -> float:
+    """The cross-section that carries a load pressed on the top by a round pad, ``depth`` below the top.
+
+    A pad much smaller than the top dents the solid locally: under it the load spreads into a cone
+    (about 45° from the vertical), so the material at a depth ``z`` that carries it is a disc of radius
+    ``r + z``, never more than the whole cross-section. A column of such discs in series has the stiffness
+    π E r (r + H) / H: a thin layer's E π r² / H, and for a deep block π E r, within 30 % of a flat punch on a
+    half-space (Boussinesq, 2 E r / (1 − ν²)). Without a pad (``press_radius`` None) the whole section.
+    """
+    if press_radius is None:
+        return section
+    return min(section, math.pi * (press_radius + depth) ** 2)
+
+
+def _solid(spec: ObjectSpec, n: int, press_radius: float | None = None) -> ObjectModel:
     g, mat = spec.geometry, spec.material
     H = g.extents()[2]
     h = H / n
@@ -307,7 +322,8 @@ def _solid(spec: ObjectSpec, n: int) -> ObjectModel:
     for j, geom in enumerate(geoms):
         joint = None
         if j > 0:
-            area = section_area(pts, j * h)
+            # the spring stands for the layer above the joint, whose middle lies h / 2 above it
+            area = loaded_area(section_area(pts, j * h), press_radius, H - j * h - h / 2)
             k = mat.young_modulus * area / h
             # A layer may sink into the one below by most of its height, never through it.
             joint = _spring(mat, k, mat.yield_strain * h, "slide", (0, 0, 1), (0, 0, 0), rng=(-0.9 * h, 0.5 * h))
@@ -315,8 +331,9 @@ def _solid(spec: ObjectSpec, n: int) -> ObjectModel:
     return ObjectModel(bodies, self_collide=False, extents=g.extents())
 
 
-def deformable_model(spec: ObjectSpec, rod_segments: int, sheet_strips: int, solid_layers: int) -> ObjectModel:
-    """The physical model used when the robot acts on the object."""
+def deformable_model(spec: ObjectSpec, rod_segments: int, sheet_strips: int, solid_layers: int,
+                     press_radius: float | None = None) -> ObjectModel:
+    """The physical model used when the robot acts on the object (a solid as pressed by a pad of ``press_radius``)."""
     if spec.material.rigid:
         return rigid_model(spec)
     shape = spec.geometry.shape
@@ -324,4 +341,4 @@ def deformable_model(spec: ObjectSpec, rod_segments: int, sheet_strips: int, sol
         return _rod(spec, rod_segments)
     if shape in ("sheet", "disc"):
         return _sheet(spec, sheet_strips)
-    return _solid(spec, solid_layers)
+    return _solid(spec, solid_layers, press_radius)

@@ -57,6 +57,46 @@ MIN_SATURATION_NEAR_ROBOT = 0.3
 MAX_STEP_DIVISION = 8
 
 
+#: A sheet or disc longer than this many of its sag lengths (:func:`sag_length`) is simulated as a flex when its
+#: spec leaves the model to the lab. A chain strip is 1/14 of the sheet: past this, each strip is about 1.5 times
+#: as long as the sheet can hold itself out, so the strips swing on their hinges like loose plates. Such chain
+#: cloths fell onto themselves after recover and were decided plastic (40 cm cloths and towels of 0.3-1.2 mm,
+#: 28-63 sag lengths), or one shook itself apart (0.2 mm, 84); as flexes all were decided foldable. Under it
+#: (the 32 cm napkin, 17) chains are right.
+LIMP_SHEET_RATIO = 20.0
+
+
+def sag_length(spec: ObjectSpec) -> float:
+    """How far a sheet or disc can hold itself out under its own weight, m: (D / q)^(1/3), D = E t^3 / 12 its
+    bending stiffness and q its weight per area (the elasto-gravity length; about 4 cm for kitchen foil, 1 cm
+    for a thin cotton cloth). Infinite for anything else."""
+    g, m = spec.geometry, spec.material
+    if g.shape not in ("sheet", "disc") or m.rigid:
+        return math.inf
+    q = m.mass / volume(spec) * g.thickness * 9.81
+    return (m.young_modulus * g.thickness ** 3 / 12 / q) ** (1 / 3)
+
+
+def simulated_model(spec: ObjectSpec) -> str:
+    """The material model the probing station simulates ``spec`` with: ``chain`` or ``flex``.
+
+    A spec that names its model (``material.model: chain`` or ``flex``) gets it. Otherwise (``auto``, the
+    default) every object is a chain, the faster model, except a sheet or disc too limp for the chain's
+    strips (:data:`LIMP_SHEET_RATIO`), which is a flex.
+    """
+    m = spec.material
+    if m.rigid:
+        return "chain"
+    if m.model != "auto":
+        return m.model
+    g = spec.geometry
+    if g.shape in ("sheet", "disc"):
+        length = g.length if g.shape == "sheet" else g.diameter
+        if length > LIMP_SHEET_RATIO * sag_length(spec):
+            return "flex"
+    return "chain"
+
+
 class UnsupportedSpec(ProbeRefused):
     """A spec outside the lab's supported range, or one whose model cannot be built: refused before simulating."""
 

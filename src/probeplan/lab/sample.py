@@ -40,6 +40,7 @@ import numpy as np
 import yaml
 
 from ..model import ProbeplanError
+from .geometry import loaded_area
 from .spec import ObjectSpec, parse_spec
 from ..fileio import load_yaml
 
@@ -90,6 +91,7 @@ class Robot:
     grasp_inset: float        # fraction of the length in from each end
     sheet_strips: int = 14    # the chain model's strips along a sheet: the fold's crease is about one strip round
     fold_recover_to: float = math.radians(70.0)   # rad: recover unfolds a sheet back to this and lets go
+    solid_layers: int = 4     # the chain model's layers of a solid: the pad's load spreads through them
 
     @classmethod
     def from_world(cls, cfg: dict | None = None) -> "Robot":
@@ -99,7 +101,8 @@ class Robot:
         ee, act = cfg["end_effector"], cfg["actions"]
         return cls(float(ee["moving"]["max_force"]), float(ee["moving"]["max_torque"]), float(act["push"]["force_limit"]),
                    float(ee["pad_radius"]), math.radians(float(act["bend"]["angle"])), float(act["grasp_inset"]),
-                   int(cfg["simulation"]["sheet_strips"]), math.radians(float(act["fold"]["recover_to"])))
+                   int(cfg["simulation"]["sheet_strips"]), math.radians(float(act["fold"]["recover_to"])),
+                   int(cfg["simulation"]["solid_layers"]))
 
 
 #: Spring-back number of an elastic rod: its bending stiffness against the friction of its own weight on the
@@ -135,7 +138,8 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
     Estimates, with safety factors of two to four so that no object sits near a class boundary:
     rods are cantilevers bent by the arm's force and wrist torque; sheets are plates folded about their
     middle round a loop of about one strip of the chain model; solids are pressed by the pad (contact pressure) and, as a
-    whole, by the push's force over their mean cross-section.
+    whole, by the push's force over the part of their mean cross-section that carries it (the lab's load cone,
+    :func:`.geometry.loaded_area`).
     """
     F, T = robot.arm_force, robot.wrist_torque
     sy = E * ey if ey > 0 else math.inf              # yield stress; no yield: elastic to the end
@@ -206,7 +210,11 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
     area = _volume(shape, s) / h                      # mean cross-section
     pad = math.pi * robot.pad_radius ** 2
     P = robot.push_force
-    whole_strain = P / (E * area)
+    # The chain solid's springs each carry the push over their loaded area (geometry._solid), smaller than the
+    # section in a solid wider than the pad: its strain is the whole section's, times their mean area / loaded.
+    n, lh = robot.solid_layers, h / robot.solid_layers
+    loaded = [loaded_area(area, robot.pad_radius, h - j * lh - lh / 2) for j in range(1, n)]
+    whole_strain = P / (E * area) * float(np.mean([area / a for a in loaded]))
     if cls == "rigid":
         if P / (E * pad) > 0.005:
             return "the push would dent it"
@@ -220,7 +228,7 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
             return "too stiff for the push to compress it"
         return ""
     if cls == "plastic":
-        if ey <= 0 or P / area < 3 * sy:
+        if ey <= 0 or P / loaded[-1] < 3 * sy:
             return "the push would not yield it"
         return ""
     return f"a solid is not {cls}"

@@ -56,7 +56,7 @@ APPEARANCE_FIELDS = {"rgba", "specular", "shininess", "reflectance"}
 RIGID_FIELDS = {"rigid", "mass", "friction"}
 DEFORMABLE_FIELDS = {"young_modulus", "damping", "yield_strain", "mass", "friction", "poisson", "model"}
 #: How a deformable object is simulated when probed: rigid pieces joined by springs (the default), or a flex.
-MATERIAL_MODELS = ("chain", "flex")
+MATERIAL_MODELS = ("auto", "chain", "flex")
 #: Shapes the flex model builds (2D shells and solids); the others stay with the chain model.
 FLEX_SHAPES = ("sheet", "disc", "box", "cylinder", "cone", "sphere")
 
@@ -128,7 +128,8 @@ class Material:
     yield_strain: float = 0.0
     friction: float = 0.8
     poisson: float = 0.3
-    model: str = "chain"      # chain | flex: how the probing station simulates a deformable object
+    model: str = "auto"       # auto | chain | flex: how the probing station simulates a deformable object
+                              # (auto: the lab picks the model that fits it, ranges.simulated_model)
 
 
 @dataclass(frozen=True)
@@ -252,7 +253,7 @@ def _material(where: str, data: dict) -> Material:
     poisson = _number(where, "material.poisson", data.get("poisson", 0.3), allow_zero=True)
     if poisson >= 0.5:
         raise _err(where, f"field 'material.poisson' must be below 0.5, got {poisson}")
-    model = data.get("model", "chain")
+    model = data.get("model", "auto")
     if model not in MATERIAL_MODELS:
         raise _err(where, f"unknown material model {model!r} in 'material.model' (known: {', '.join(MATERIAL_MODELS)})")
     return Material(

@@ -45,7 +45,7 @@ class Station:
                  frames: int = 0):
         import mujoco
 
-        from .ranges import check_supported, timestep_for
+        from .ranges import check_supported, simulated_model, timestep_for
         from .render import ModelRenderer
         from .mjcf import compile_model
 
@@ -59,9 +59,10 @@ class Station:
         self.object_states: dict[str, np.ndarray] = {}   # phase -> object body positions (see _keep_state)
         sim = cfg["simulation"]
         # The material model decides how the object is simulated; everything after this runs the same for both.
-        self.flex = spec.material.model == "flex" and not spec.material.rigid
+        self.flex = simulated_model(spec) == "flex"
         self.objm: FlexModel | ObjectModel = (flex_model(spec) if self.flex else
-                                         deformable_model(spec, sim["rod_segments"], sim["sheet_strips"], sim["solid_layers"]))
+                                         deformable_model(spec, sim["rod_segments"], sim["sheet_strips"], sim["solid_layers"],
+                                                          press_radius=float(cfg["end_effector"]["pad_radius"])))
         st = cfg["station"]
         self.table_h = float(st["table"]["height"])
         cams = camera_poses(st["cameras"], cfg["jitter"], rng_for(seed, "station_cameras"))
