@@ -115,6 +115,62 @@ def test_cli_writes_specs_and_a_truth_file_the_benchmark_reads(cli, tmp_path):
     assert sorted(p.read_text() for p in again.glob("*.yaml")) == sorted(p.read_text() for p in out.glob("*.yaml"))
 
 
+def _own_table(tmp_path, **changes):
+    """A small materials table of one's own: one material per class, sizes from the table's shared sizes."""
+    base = materials_table()
+    keep = {"pine": "rigid", "natural_rubber": "bendable", "cotton_cloth": "foldable", "pu_foam": "compressible",
+            "modelling_clay": "plastic"}
+    mats = {f"my_{k}": dict(base["materials"][k]) for k in keep}
+    assert {m["class"] for m in mats.values()} == set(CLASSES)
+    table = {"sources": base["sources"], "sizes": base["sizes"], "materials": mats}
+    for name, fields in changes.items():
+        if fields is None:
+            del table["materials"][name]
+        else:
+            table["materials"][name] = {**table["materials"][name], **fields}
+    path = tmp_path / "my_table.yaml"
+    path.write_text(yaml.safe_dump(table, sort_keys=False))
+    return path
+
+
+def test_a_table_of_ones_own_is_drawn_from(cli, tmp_path):
+    path = _own_table(tmp_path)
+    out = tmp_path / "mine"
+    code, _, err = cli("lab", "sample", "--n", "10", "--seed", "4", "--table", str(path), "--out", str(out))
+    assert code == 0, err
+    truth = yaml.safe_load((out / "truth.yaml").read_text())
+    assert set(truth["generator"]["per_material"]) == {f"my_{k}" for k in
+                                                        ("pine", "natural_rubber", "cotton_cloth", "pu_foam", "modelling_clay")}
+    assert truth["generator"]["command"].endswith(f"--table {path}")
+    assert all(name.split("_", 1)[1].startswith("my_") for name in truth["labels"])
+    # the bundled table, same seed: other materials
+    default = {o.material for o in sample_objects(10, seed=4)}
+    assert not any(m.startswith("my_") for m in default)
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"my_pine": {"class": "wooden"}}, ["my_pine", "unknown class 'wooden'"]),
+    ({"my_pu_foam": {"source": "hearsay"}}, ["my_pu_foam", "unknown source 'hearsay'"]),
+    ({"my_modelling_clay": {"young_modulus": "soft"}}, ["my_modelling_clay", "young_modulus"]),
+    ({"my_cotton_cloth": {"shapes": {"sheet": {"thickness": [0.0, 0.001]}}}}, ["my_cotton_cloth", "thickness"]),
+    ({"my_natural_rubber": None}, ["no material of class 'bendable'"]),
+])
+def test_a_bad_table_is_one_line_naming_the_material_and_field(cli, tmp_path, change, words):
+    path = _own_table(tmp_path, **change)
+    code, _, err = cli("lab", "sample", "--n", "5", "--table", str(path), "--out", str(tmp_path / "x"))
+    assert code == 2 and err.startswith("probeplan: error:") and len(err.strip().splitlines()) == 1, err
+    assert all(w in err for w in words), err
+    assert not (tmp_path / "x").exists()
+
+
+def test_an_unreadable_table_is_one_line(cli, tmp_path):
+    code, _, err = cli("lab", "sample", "--n", "5", "--table", str(tmp_path / "none.yaml"), "--out", str(tmp_path / "x"))
+    assert code == 2 and "cannot read" in err and len(err.strip().splitlines()) == 1
+    (tmp_path / "t.yaml").write_text("materials: [unclosed\n")
+    code, _, err = cli("lab", "sample", "--n", "5", "--table", str(tmp_path / "t.yaml"), "--out", str(tmp_path / "x"))
+    assert code == 2 and "t.yaml" in err and len(err.strip().splitlines()) == 1
+
+
 def test_cli_rejects_a_bad_count(cli, tmp_path):
     code, _, err = cli("lab", "sample", "--n", "0", "--out", str(tmp_path / "x"))
     assert code == 2 and err.startswith("probeplan: error:") and "--n" in err

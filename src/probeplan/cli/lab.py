@@ -332,12 +332,15 @@ def lab_sample(
     seed: int = typer.Option(0, "--seed", metavar="S", help="Seed of the draw; the same seed writes the same files."),
     out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Directory for the spec files and truth.yaml."),
     force: bool = typer.Option(False, "--force", help="Replace the spec files a previous set left in DIR."),
+    table: Optional[Path] = typer.Option(None, "--table", metavar="FILE",
+                                         help="A materials table of your own, in the format of the bundled one "
+                                              "(docs/lab.md); default: the bundled table."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ) -> None:
     """Draw N objects from the table of everyday materials and write their spec files and truth.yaml."""
     from ..lab.sample import sample_objects, write_set
 
-    summary = write_set(sample_objects(n, seed), out, seed, force=force)
+    summary = write_set(sample_objects(n, seed, table=table), out, seed, force=force, table=table)
     result = {**summary, "out": str(out), "truth": str(out / "truth.yaml")}
 
     def human(r: dict) -> None:

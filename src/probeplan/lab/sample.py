@@ -54,26 +54,91 @@ SHAPE_SIZES = {"rod": ("length", "diameter"), "sheet": ("length", "width", "thic
 SHAPE_DIM = {"rod": 1, "sheet": 2, "disc": 2, "box": 3, "cylinder": 3, "cone": 3, "sphere": 3}
 
 
+#: Fields every material of a table has (``poisson`` and ``note`` are optional).
+MATERIAL_FIELDS = ("class", "description", "young_modulus", "yield_strain", "density", "damping", "source", "shapes",
+                   "colours")
+
+
+def materials_table(path: str | Path | None = None) -> dict[str, Any]:
+    """The materials table, validated: the bundled ``lab/materials.yaml``, or the table file at ``path``
+    (same format; ``probeplan lab sample --table FILE``). A bad table is one :class:`ProbeplanError` line."""
+    return _table(str(path) if path is not None else None)
+
+
 @lru_cache
-def materials_table() -> dict[str, Any]:
-    """The materials table (``lab/materials.yaml``), validated."""
+def _table(path: str | None) -> dict[str, Any]:
     from .ranges import colour_too_close_to_robot
 
-    data = load_yaml(resources.files("probeplan.lab").joinpath("materials.yaml").read_text())
+    if path is None:
+        where, data = "materials.yaml", load_yaml(resources.files("probeplan.lab").joinpath("materials.yaml").read_text())
+    else:
+        where = path
+        try:
+            data = load_yaml(Path(path).read_text())
+        except OSError as e:
+            raise ProbeplanError(f"--table {path}: cannot read it ({e.strerror or e})") from None
+        except yaml.YAMLError as e:
+            raise ProbeplanError(f"--table {path}: not YAML ({str(e).splitlines()[0]})") from None
+
+    def bad(msg: str) -> ProbeplanError:
+        return ProbeplanError(f"{where}: {msg}")
+
+    if not isinstance(data, dict) or not isinstance(data.get("materials"), dict) or not data["materials"]:
+        raise bad("needs a mapping 'materials' of at least one material")
+    if not isinstance(data.get("sources"), dict):
+        raise bad("needs a mapping 'sources' (reference key: citation)")
+    if not isinstance(data.get("sizes", {}), dict):
+        raise bad("'sizes' must be a mapping of shape: sizes")
+    data.setdefault("sizes", {})
     for name, m in data["materials"].items():
+        if not isinstance(m, dict):
+            raise bad(f"{name}: must be a mapping of its fields")
+        missing = [f for f in MATERIAL_FIELDS if f not in m]
+        if missing:
+            raise bad(f"{name}: missing field {missing[0]!r} (a material has {', '.join(MATERIAL_FIELDS)})")
         if m["class"] not in CLASSES:
-            raise ValueError(f"materials.yaml: {name}: unknown class {m['class']!r}")
+            raise bad(f"{name}: unknown class {m['class']!r} (known: {', '.join(CLASSES)})")
         if m["source"] not in data["sources"]:
-            raise ValueError(f"materials.yaml: {name}: unknown source {m['source']!r}")
+            raise bad(f"{name}: unknown source {m['source']!r}")
+        if not isinstance(m["shapes"], dict) or not m["shapes"]:
+            raise bad(f"{name}: 'shapes' must map at least one shape to its sizes")
+        if not isinstance(m["colours"], list) or not m["colours"]:
+            raise bad(f"{name}: 'colours' must list at least one rgba")
         for colour in m["colours"]:
+            if not (isinstance(colour, list) and len(colour) == 4 and all(isinstance(c, (int, float)) for c in colour)):
+                raise bad(f"{name}: colour {colour!r} is not [r, g, b, a]")
             if colour_too_close_to_robot(colour):
-                raise ValueError(f"materials.yaml: {name}: colour {colour} is too close to the robot's own paint")
+                raise bad(f"{name}: colour {colour} is too close to the robot's own paint")
+        for fld in ("young_modulus", "yield_strain", "density", "damping", "poisson"):
+            if fld in m and not _is_span(m[fld], positive=fld in ("young_modulus", "density")):
+                raise bad(f"{name}: {fld} must be a number or [low, high] of numbers, got {m[fld]!r}")
         for shape in m["shapes"]:
             if shape not in SHAPE_SIZES:
-                raise ValueError(f"materials.yaml: {name}: unknown shape {shape!r}")
+                raise bad(f"{name}: unknown shape {shape!r} (known: {', '.join(SHAPE_SIZES)})")
             if m["class"] == "bendable" and shape != "rod":
-                raise ValueError(f"materials.yaml: {name}: a bendable object is a rod")
+                raise bad(f"{name}: a bendable object is a rod")
+            sizes = {**data["sizes"].get(shape, {}), **(m["shapes"][shape] or {})}
+            absent = [f for f in SHAPE_SIZES[shape] if f not in sizes]
+            if absent:
+                raise bad(f"{name}: {shape}: no size {absent[0]!r} (neither the material nor 'sizes' gives one)")
+            wrong = [f for f in SHAPE_SIZES[shape] if not _is_span(sizes[f], positive=True)]
+            if wrong:
+                raise bad(f"{name}: {shape}: size {wrong[0]!r} must be a positive number or [low, high] in metres, "
+                          f"got {sizes[wrong[0]]!r}")
     return data
+
+
+def _is_span(v: Any, positive: bool = False) -> bool:
+    """Whether ``v`` is a number or a [low, high] pair of numbers (both > 0 when ``positive``)."""
+    vals = v if isinstance(v, list) and len(v) == 2 else [v]
+    try:
+        # YAML reads 8.5e9 (no sign in the exponent) as a string: a number all the same
+        nums = [float(x) for x in vals if not isinstance(x, bool)]
+    except (TypeError, ValueError):
+        return False
+    if len(nums) != len(vals) or not all(math.isfinite(x) for x in nums):
+        return False
+    return all(x > 0 for x in nums) if positive else all(x >= 0 for x in nums)
 
 
 # --------------------------------------------------------------------------- the robot's strength
@@ -283,10 +348,10 @@ class Sampled:
     shape: str
 
 
-def _draw_one(rng: np.random.Generator, name: str, mat_name: str, shape: str, robot: Robot) -> Sampled | None:
+def _draw_one(rng: np.random.Generator, name: str, mat_name: str, shape: str, robot: Robot,
+              table: dict[str, Any]) -> Sampled | None:
     from .ranges import check_supported
 
-    table = materials_table()
     m = table["materials"][mat_name]
     ranges = {**table["sizes"].get(shape, {}), **(m["shapes"].get(shape) or {})}
     for _ in range(ATTEMPTS):
@@ -317,13 +382,17 @@ def _draw_one(rng: np.random.Generator, name: str, mat_name: str, shape: str, ro
     return None
 
 
-def sample_objects(n: int, seed: int, robot: Robot | None = None) -> list[Sampled]:
-    """``n`` objects, evenly over the classes and, within a class, over its materials and their shapes."""
+def sample_objects(n: int, seed: int, robot: Robot | None = None, table: str | Path | None = None) -> list[Sampled]:
+    """``n`` objects, evenly over the classes and, within a class, over its materials and their shapes
+    (from the bundled materials table, or the table file ``table``)."""
     if n < 1:
         raise ProbeplanError(f"--n must be at least 1, got {n}")
     robot = robot or Robot.from_world()
-    table = materials_table()
-    by_class = {c: sorted(k for k, m in table["materials"].items() if m["class"] == c) for c in CLASSES}
+    data = materials_table(table)
+    by_class = {c: sorted(k for k, m in data["materials"].items() if m["class"] == c) for c in CLASSES}
+    empty = [c for c in CLASSES if not by_class[c]]
+    if empty:
+        raise ProbeplanError(f"{table or 'materials.yaml'}: no material of class {empty[0]!r}: a set has all five classes")
     counts = {c: n // len(CLASSES) + (1 if i < n % len(CLASSES) else 0) for i, c in enumerate(CLASSES)}
     root = np.random.SeedSequence([int(seed) & 0xFFFFFFFF, 0x5A3D])
     streams = dict(zip(CLASSES, (np.random.default_rng(s) for s in root.spawn(len(CLASSES)))))
@@ -332,17 +401,18 @@ def sample_objects(n: int, seed: int, robot: Robot | None = None) -> list[Sample
     for c in CLASSES:
         rng = streams[c]
         mats = [by_class[c][i] for i in rng.permutation(len(by_class[c]))]
-        shape_turn = {k: int(rng.integers(len(table["materials"][k]["shapes"]))) for k in mats}
+        shape_turn = {k: int(rng.integers(len(data["materials"][k]["shapes"]))) for k in mats}
         made, slot = 0, 0
         while made < counts[c]:
             if slot >= counts[c] * len(mats) + len(mats):
-                raise ProbeplanError(f"materials table: cannot draw {counts[c]} {c} objects")
+                raise ProbeplanError(f"{table or 'materials.yaml'}: cannot draw {counts[c]} {c} objects "
+                                     "(every size and value tried behaves as another class under this robot)")
             mat = mats[slot % len(mats)]
-            shapes = list(table["materials"][mat]["shapes"])
+            shapes = list(data["materials"][mat]["shapes"])
             shape = shapes[shape_turn[mat] % len(shapes)]
             shape_turn[mat] += 1
             slot += 1
-            got = _draw_one(rng, f"{index + 1:03d}_{mat}_{shape}", mat, shape, robot)
+            got = _draw_one(rng, f"{index + 1:03d}_{mat}_{shape}", mat, shape, robot, data)
             if got is not None:
                 out.append(got)
                 index += 1
@@ -354,7 +424,8 @@ def spec_of(sampled: Sampled) -> ObjectSpec:
     return parse_spec(sampled.document, sampled.name, sampled.name)
 
 
-def write_set(objects: list[Sampled], out: Path, seed: int, force: bool = False) -> dict[str, Any]:
+def write_set(objects: list[Sampled], out: Path, seed: int, force: bool = False,
+              table: str | Path | None = None) -> dict[str, Any]:
     """Write the spec files and ``truth.yaml`` under ``out``; return a summary (counts per class and material)."""
     from ..fileio import write_atomically
 
@@ -374,7 +445,8 @@ def write_set(objects: list[Sampled], out: Path, seed: int, force: bool = False)
     for o in objects:
         per_material[o.material] = per_material.get(o.material, 0) + 1
     truth = {"labels": {o.name: PREDICATE[o.cls] for o in objects},
-             "generator": {"command": f"probeplan lab sample --n {len(objects)} --seed {seed}", "seed": seed,
+             "generator": {"command": f"probeplan lab sample --n {len(objects)} --seed {seed}"
+                                      + (f" --table {table}" if table is not None else ""), "seed": seed,
                            "count": len(objects), "per_class": per_class, "per_material": per_material}}
     header = ("# Ground truth of the generated objects in this directory, for scoring only (no prober reads it).\n"
               "# The class of each object was checked against the robot's strength when it was drawn.\n")

@@ -258,6 +258,11 @@ def _side_px_per_m(record: ProbeRecord, xy: np.ndarray) -> float:
 # --------------------------------------------------------------------------- the features
 
 
+#: N: a push that never felt more than this gave way under the pad (about a tenth of the push's 22 N limit, twice
+#: the 1 N that marks contact above the arm's own servo effort).
+GAVE_WAY_FORCE = 2.0
+
+
 def _ratio(a: float, b: float) -> float:
     return float(a / b) if b > 0 else math.nan
 
@@ -285,18 +290,26 @@ def _sensing(record: ProbeRecord) -> dict[str, float]:
         # contact onset: the first sample of the deforming motion where the pad feels the object
         onset = max(1.0, 0.1 * out["peak_force_n"])
         touching = idx[force[idx] >= onset]
+        z_low = float(pos[idx, 2].min())
         if len(touching):
             z_contact = float(pos[touching[0], 2])
-            z_low = float(pos[idx, 2].min())
             out["contact_height_m"] = z_contact - record.table_height
             out["indentation_m"] = z_contact - z_low
             out["indentation_fraction"] = _ratio(out["indentation_m"], out["contact_height_m"])
-            travel = out["indentation_m"]
         else:
             out["contact_height_m"] = math.nan
             out["indentation_m"] = 0.0
             out["indentation_fraction"] = 0.0
-            travel = 0.0
+        if out["peak_force_n"] < GAVE_WAY_FORCE:
+            # The pad went its whole way down feeling next to nothing: what it pressed gave way under less than the
+            # force that marks contact (a 1 cm clay ball, a finger-thin foam stick), so the onset came late or never.
+            # It gave at least as far as the pad went below the top the robot saw (``target.height``, the height
+            # the push was planned from). Anything firm stops the pad with more force, so this never calls it soft.
+            below_top = record.target.height - (z_low - record.table_height)
+            if below_top > out["indentation_m"]:
+                out["indentation_m"] = below_top
+                out["indentation_fraction"] = _ratio(below_top, record.target.height)
+        travel = out["indentation_m"]
         commanded = (float(cmd[idx[0], 2] - cmd[idx, 2].min()) if cmd is not None else math.nan)
     else:
         travel = float(np.linalg.norm(pos[idx[-1]] - pos[idx[0]]))
