@@ -60,9 +60,9 @@ MAX_STEP_DIVISION = 8
 #: A sheet or disc longer than this many of its sag lengths (:func:`sag_length`) is simulated as a flex when its
 #: spec leaves the model to the lab. A chain strip is 1/14 of the sheet: past this, each strip is about 1.5 times
 #: as long as the sheet can hold itself out, so the strips swing on their hinges like loose plates. Such chain
-#: cloths fell onto themselves after recover and were decided plastic (40 cm cloths and towels of 0.3-1.2 mm,
-#: 28-63 sag lengths), or one shook itself apart (0.2 mm, 84); as flexes all were decided foldable. Under it
-#: (the 32 cm napkin, 17) chains are right.
+#: cloths fell onto themselves after recover and were decided plastic (35-40 cm cloths and towels of 0.2-1.2 mm,
+#: 28-84 sag lengths, library/limp/), and the thinnest shook themselves apart; as flexes all were decided
+#: foldable. Under it (the 32 cm napkin, 17) chains are right.
 LIMP_SHEET_RATIO = 20.0
 
 
