@@ -50,6 +50,15 @@ def test_only_a_sheet_too_limp_for_the_chain_is_a_flex():
     assert simulated_model(load_spec_file(LIB / "flex" / "flex_paper.yaml")) == "flex"
 
 
+def test_probe_reports_the_model_it_simulated(cli, tmp_path):
+    import json
+
+    code, out, err = cli("probe", "--spec", str(LIB / "limp" / "towel40.yaml"), "--frames", "0",
+                         "--out", str(tmp_path / "towel"), "--json")
+    assert code == 0, err
+    assert json.loads(out)["simulated_as"] == "flex"
+
+
 def test_a_large_limp_cloth_lies_flat_again_and_is_decided_foldable():
     spec = load_spec_file(LIB / "variants" / "cloth_big.yaml")     # 40 x 40 cm, 0.3 mm, 0.2 MPa
     assert simulated_model(spec) == "flex"

@@ -349,6 +349,7 @@ def test_probe_cli_writes_images_sensing_and_json(tmp_path):
     assert rows[0].startswith("time,ee_x,ee_y,ee_z,force,phase") and len(rows) > 300
     assert {"peak_force_n", "achieved_travel_m", "commanded_travel_m", "travel_ratio"} <= set(out["sensing"])
     assert out["sim_time_s"] > 0 and out["wall_time_s"] > 0 and out["real_time_factor"] > 0
+    assert out["simulated_as"] == "chain"                     # the paper's rods are chains
     assert json.loads((tmp_path / "probe.json").read_text())["action"] == "bend"
 
 
