@@ -261,6 +261,9 @@ def _side_px_per_m(record: ProbeRecord, xy: np.ndarray) -> float:
 #: N: a push that never felt more than this gave way under the pad (about a tenth of the push's 22 N limit, twice
 #: the 1 N that marks contact above the arm's own servo effort).
 GAVE_WAY_FORCE = 2.0
+#: A pushed object whose top-view footprint (area or long side) grew past this factor was knocked over, not
+#: pressed: squashed clay balls and foams kept 0.75-1.05 of theirs, toppled objects grew 2.3-8 times.
+STAYED_PUT = 1.3
 
 
 def _ratio(a: float, b: float) -> float:
@@ -300,15 +303,10 @@ def _sensing(record: ProbeRecord) -> dict[str, float]:
             out["contact_height_m"] = math.nan
             out["indentation_m"] = 0.0
             out["indentation_fraction"] = 0.0
-        if out["peak_force_n"] < GAVE_WAY_FORCE:
-            # The pad went its whole way down feeling next to nothing: what it pressed gave way under less than the
-            # force that marks contact (a 1 cm clay ball, a finger-thin foam stick), so the onset came late or never.
-            # It gave at least as far as the pad went below the top the robot saw (``target.height``, the height
-            # the push was planned from). Anything firm stops the pad with more force, so this never calls it soft.
-            below_top = record.target.height - (z_low - record.table_height)
-            if below_top > out["indentation_m"]:
-                out["indentation_m"] = below_top
-                out["indentation_fraction"] = _ratio(below_top, record.target.height)
+        # how far the pad went below the top the robot saw (``target.height``, the height the push was planned
+        # from): read as the indentation only when the pad barely felt anything (see _barely_felt)
+        out["below_top_m"] = record.target.height - (z_low - record.table_height)
+        out["seen_height_m"] = record.target.height
         travel = out["indentation_m"]
         commanded = (float(cmd[idx[0], 2] - cmd[idx, 2].min()) if cmd is not None else math.nan)
     else:
@@ -414,10 +412,33 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
 
     feats["rise_after_m"] = feats["after_height_m"] - feats["before_height_m"]
     feats.update(_sensing(record))
+    if record.action is ProbeAction.PUSH:
+        _barely_felt(feats)
     # bending and folding hold the object in both grippers; pushing holds nothing
     feats["grippers_needed"] = 0.0 if record.action is ProbeAction.PUSH else 2.0
     feats.update(_changes(feats, dimension))
     return feats
+
+
+def _barely_felt(f: dict[str, float]) -> None:
+    """A push whose pad went its whole way down feeling next to nothing (under :data:`GAVE_WAY_FORCE`).
+
+    What it pressed gave way under about the force that marks contact (a 1 cm ball of clay, a finger-thin foam
+    stick), so the onset came late or never and the indentation after it reads about 0. It gave at least as far
+    as the pad went below the top the robot saw, and that is the indentation then; anything firm stops the pad
+    with more force. An object the pad knocked over gave no resistance either, but it is no longer where it
+    stood: seen from above it lies over more of the table (a toppled 13 cm box over 2.3 times its footprint).
+    Its footprint must stay within :data:`STAYED_PUT` of the one before, or the push is read as felt.
+    """
+    if f["peak_force_n"] >= GAVE_WAY_FORCE or not f["below_top_m"] > f["indentation_m"]:
+        return
+    grew = max(_ratio(f["after_top_area_px"], f["before_top_area_px"]), _ratio(f["after_length_m"], f["before_length_m"]))
+    if not grew <= STAYED_PUT:
+        return
+    f["indentation_m"] = f["travel_m"] = f["below_top_m"]
+    f["indentation_fraction"] = _ratio(f["below_top_m"], f["seen_height_m"])
+    f["travel_ratio"] = _ratio(f["travel_m"], f["commanded_travel_m"])
+    f["stiffness_n_per_m"] = _ratio(f["end_force_n"], max(f["travel_m"], 1e-4))
 
 
 #: What ``change_during`` and ``change_after`` are measured on, per dimension (for the evidence).
