@@ -54,17 +54,17 @@ def test_an_object_knocked_over_is_not_read_as_soft():
     # a 13 cm ABS box the pad tipped over (numbers of a measured trial): it gave no resistance, and from above it
     # now lies over 2.3 times its footprint
     toppled = {"peak_force_n": 0.8, "end_force_n": 0.3, "indentation_m": 0.0, "indentation_fraction": 0.0,
-               "travel_m": 0.0, "commanded_travel_m": 0.07, "below_top_m": 0.06, "seen_height_m": 0.133,
+               "travel_m": 0.0, "commanded_travel_m": 0.07, "below_top_m": 0.06,
                "before_top_area_px": 2927.0, "after_top_area_px": 6787.0, "before_length_m": 0.073,
                "after_length_m": 0.144}
     f = dict(toppled)
-    _barely_felt(f)
+    _barely_felt(f, 0.133)
     assert f["indentation_fraction"] == 0.0
     # the same push on something that stayed where it stood: it gave way under the pad
     stayed = dict(toppled, after_top_area_px=2900.0, after_length_m=0.074)
-    _barely_felt(stayed)
+    _barely_felt(stayed, 0.133)
     assert stayed["indentation_fraction"] == pytest.approx(0.06 / 0.133) and stayed["travel_ratio"] > 0.8
     # and a push that was felt is left to the contact onset
     felt = dict(toppled, peak_force_n=22.0, after_top_area_px=2900.0, after_length_m=0.074)
-    _barely_felt(felt)
+    _barely_felt(felt, 0.133)
     assert felt["indentation_fraction"] == 0.0

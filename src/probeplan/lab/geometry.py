@@ -297,6 +297,16 @@ def loaded_area(section: float, press_radius: float | None, depth: float) -> flo
     return min(section, math.pi * (press_radius + depth) ** 2)
 
 
+def spring_depths(height: float, layers: int) -> list[float]:
+    """How deep below the top each spring of a solid of ``layers`` layers lies, from the bottom one up.
+
+    The spring at the joint j (1 … layers − 1, the height j h) stands for the layer above the joint, whose middle
+    lies h / 2 above it: its depth is the depth that layer carries the load at (:func:`loaded_area`).
+    """
+    h = height / layers
+    return [height - j * h - h / 2 for j in range(1, layers)]
+
+
 def _solid(spec: ObjectSpec, n: int, press_radius: float | None = None) -> ObjectModel:
     g, mat = spec.geometry, spec.material
     H = g.extents()[2]
@@ -318,12 +328,12 @@ def _solid(spec: ObjectSpec, n: int, press_radius: float | None = None) -> Objec
         geoms.append(geom)
         vols.append(geom.volume)
     total = sum(vols)
+    depths = spring_depths(H, n)
     bodies = []
     for j, geom in enumerate(geoms):
         joint = None
         if j > 0:
-            # the spring stands for the layer above the joint, whose middle lies h / 2 above it
-            area = loaded_area(section_area(pts, j * h), press_radius, H - j * h - h / 2)
+            area = loaded_area(section_area(pts, j * h), press_radius, depths[j - 1])
             k = mat.young_modulus * area / h
             # A layer may sink into the one below by most of its height, never through it.
             joint = _spring(mat, k, mat.yield_strain * h, "slide", (0, 0, 1), (0, 0, 0), rng=(-0.9 * h, 0.5 * h))

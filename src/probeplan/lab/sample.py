@@ -40,7 +40,7 @@ import numpy as np
 import yaml
 
 from ..model import ProbeplanError
-from .geometry import loaded_area
+from .geometry import loaded_area, spring_depths
 from .spec import ObjectSpec, parse_spec
 from ..fileio import load_yaml
 
@@ -277,8 +277,7 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
     P = robot.push_force
     # The chain solid's springs each carry the push over their loaded area (geometry._solid), smaller than the
     # section in a solid wider than the pad: its strain is the whole section's, times their mean area / loaded.
-    n, lh = robot.solid_layers, h / robot.solid_layers
-    loaded = [loaded_area(area, robot.pad_radius, h - j * lh - lh / 2) for j in range(1, n)]
+    loaded = [loaded_area(area, robot.pad_radius, d) for d in spring_depths(h, robot.solid_layers)]
     whole_strain = P / (E * area) * float(np.mean([area / a for a in loaded]))
     if cls == "rigid":
         if P / (E * pad) > 0.005:
@@ -389,10 +388,11 @@ def sample_objects(n: int, seed: int, robot: Robot | None = None, table: str | P
         raise ProbeplanError(f"--n must be at least 1, got {n}")
     robot = robot or Robot.from_world()
     data = materials_table(table)
+    where = table or "materials.yaml"
     by_class = {c: sorted(k for k, m in data["materials"].items() if m["class"] == c) for c in CLASSES}
     empty = [c for c in CLASSES if not by_class[c]]
     if empty:
-        raise ProbeplanError(f"{table or 'materials.yaml'}: no material of class {empty[0]!r}: a set has all five classes")
+        raise ProbeplanError(f"{where}: no material of class {empty[0]!r}: a set has all five classes")
     counts = {c: n // len(CLASSES) + (1 if i < n % len(CLASSES) else 0) for i, c in enumerate(CLASSES)}
     root = np.random.SeedSequence([int(seed) & 0xFFFFFFFF, 0x5A3D])
     streams = dict(zip(CLASSES, (np.random.default_rng(s) for s in root.spawn(len(CLASSES)))))
@@ -405,7 +405,7 @@ def sample_objects(n: int, seed: int, robot: Robot | None = None, table: str | P
         made, slot = 0, 0
         while made < counts[c]:
             if slot >= counts[c] * len(mats) + len(mats):
-                raise ProbeplanError(f"{table or 'materials.yaml'}: cannot draw {counts[c]} {c} objects "
+                raise ProbeplanError(f"{where}: cannot draw {counts[c]} {c} objects "
                                      "(every size and value tried behaves as another class under this robot)")
             mat = mats[slot % len(mats)]
             shapes = list(data["materials"][mat]["shapes"])

@@ -306,7 +306,6 @@ def _sensing(record: ProbeRecord) -> dict[str, float]:
         # how far the pad went below the top the robot saw (``target.height``, the height the push was planned
         # from): read as the indentation only when the pad barely felt anything (see _barely_felt)
         out["below_top_m"] = record.target.height - (z_low - record.table_height)
-        out["seen_height_m"] = record.target.height
         travel = out["indentation_m"]
         commanded = (float(cmd[idx[0], 2] - cmd[idx, 2].min()) if cmd is not None else math.nan)
     else:
@@ -318,13 +317,19 @@ def _sensing(record: ProbeRecord) -> dict[str, float]:
         out["grippers_closed"] = float(np.median(np.asarray(held, float)[idx]))
     if record.action is not ProbeAction.PUSH:
         out["grasp_change"] = _grasp_change(s, idx, pos, held)
-    out["travel_m"] = travel
     if "commanded_travel" in s.extra and len(s.extra["commanded_travel"]):
         commanded = float(s.extra["commanded_travel"][0])
     out["commanded_travel_m"] = commanded
-    out["travel_ratio"] = _ratio(travel, commanded)        # NaN when the commanded travel is unknown
-    out["stiffness_n_per_m"] = _ratio(out["end_force_n"], max(travel, 1e-4))
+    _set_travel(out, travel)
     return out
+
+
+def _set_travel(f: dict[str, float], travel: float) -> None:
+    """How far the acting end effector got, and what follows from it: the share of the commanded travel (NaN when
+    that is unknown) and the stiffness the end force implies."""
+    f["travel_m"] = travel
+    f["travel_ratio"] = _ratio(travel, f["commanded_travel_m"])
+    f["stiffness_n_per_m"] = _ratio(f["end_force_n"], max(travel, 1e-4))
 
 
 def _grasp_change(s, idx: np.ndarray, pos: np.ndarray, held) -> float:
@@ -413,21 +418,22 @@ def measure(record: ProbeRecord, dimension: Dimension, p: SilhouetteParams = PAR
     feats["rise_after_m"] = feats["after_height_m"] - feats["before_height_m"]
     feats.update(_sensing(record))
     if record.action is ProbeAction.PUSH:
-        _barely_felt(feats)
+        _barely_felt(feats, record.target.height)
     # bending and folding hold the object in both grippers; pushing holds nothing
     feats["grippers_needed"] = 0.0 if record.action is ProbeAction.PUSH else 2.0
     feats.update(_changes(feats, dimension))
     return feats
 
 
-def _barely_felt(f: dict[str, float]) -> None:
+def _barely_felt(f: dict[str, float], seen_height: float) -> None:
     """A push whose pad went its whole way down feeling next to nothing (under :data:`GAVE_WAY_FORCE`).
 
     What it pressed gave way under about the force that marks contact (a 1 cm ball of clay, a finger-thin foam
     stick), so the onset came late or never and the indentation after it reads about 0. It gave at least as far
-    as the pad went below the top the robot saw, and that is the indentation then; anything firm stops the pad
-    with more force. An object the pad knocked over gave no resistance either, but it is no longer where it
-    stood: seen from above it lies over more of the table (a toppled 13 cm box over 2.3 times its footprint).
+    as the pad went below the top the robot saw (``seen_height`` above the table), and that is the indentation
+    then, over that height; anything firm stops the pad with more force. An object the pad knocked over gave no
+    resistance either, but it is no longer where it stood: seen from above it lies over more of the table (a
+    toppled 13 cm box over 2.3 times its footprint).
     Its footprint must stay within :data:`STAYED_PUT` of the one before, or the push is read as felt.
     """
     if f["peak_force_n"] >= GAVE_WAY_FORCE or not f["below_top_m"] > f["indentation_m"]:
@@ -435,10 +441,9 @@ def _barely_felt(f: dict[str, float]) -> None:
     grew = max(_ratio(f["after_top_area_px"], f["before_top_area_px"]), _ratio(f["after_length_m"], f["before_length_m"]))
     if not grew <= STAYED_PUT:
         return
-    f["indentation_m"] = f["travel_m"] = f["below_top_m"]
-    f["indentation_fraction"] = _ratio(f["below_top_m"], f["seen_height_m"])
-    f["travel_ratio"] = _ratio(f["travel_m"], f["commanded_travel_m"])
-    f["stiffness_n_per_m"] = _ratio(f["end_force_n"], max(f["travel_m"], 1e-4))
+    f["indentation_m"] = f["below_top_m"]
+    f["indentation_fraction"] = _ratio(f["below_top_m"], seen_height)
+    _set_travel(f, f["below_top_m"])
 
 
 #: What ``change_during`` and ``change_after`` are measured on, per dimension (for the evidence).
