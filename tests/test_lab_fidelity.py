@@ -9,6 +9,8 @@ deformation that is kept after recover and release).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from probeplan.lab import geometry
@@ -40,7 +42,11 @@ def test_a_model_whose_parts_overlap_at_rest_is_refused_as_a_build_problem(monke
     real = geometry._rod
 
     def without_exclusions(spec, n):
+        # capsules half again as thick as the rod, none excluded: neighbours but one overlap at rest
         model = real(spec, n)
+        for body in model.bodies:
+            body.geoms = [geometry.GeomPart(g.type, (1.5 * g.size[0],), g.pos, g.fromto, role=g.role)
+                          for g in body.geoms]
         model.exclude_within = 1
         return model
 
@@ -51,6 +57,26 @@ def test_a_model_whose_parts_overlap_at_rest_is_refused_as_a_build_problem(monke
     msg = str(e.value)
     assert "hose_piece.yaml" in msg and "cannot be built" in msg and "overlap" in msg and "t=0" in msg
     assert "unstable" not in msg
+
+
+def test_a_rod_six_diameters_long_probes_and_springs_back():
+    # 12 cm of 2 cm hose: in segments shorter than the rod is thick its end capsules had no shaft at all
+    spec = everyday("short_hose")
+    assert spec.geometry.length == pytest.approx(6 * spec.geometry.diameter)
+    record, fid = probe_with_state(spec, seed=1)
+    assert fid.during > 60 and fid.kept < 0.1
+
+
+def test_rod_segments_are_never_shorter_than_the_rod_is_thick():
+    for length, diameter in ((0.12, 0.02), (0.10, 0.02), (0.40, 0.002), (0.15, 0.025)):
+        hose = everyday("short_hose")
+        spec = replace(hose, geometry=replace(hose.geometry, length=length, diameter=diameter))
+        model = geometry._rod(spec, 12)
+        seg = length / len(model.bodies)
+        assert 3 <= len(model.bodies) <= 12 and seg >= diameter - 1e-12
+        for body in model.bodies:
+            lo, hi = body.geoms[0].fromto[0], body.geoms[0].fromto[3]
+            assert hi - lo > 1e-6                        # every capsule has a shaft
 
 
 def test_fidelity_measures_read_a_straight_rigid_rod_as_undeformed():

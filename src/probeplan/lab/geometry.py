@@ -236,6 +236,9 @@ def _spring(mat: Material, k: float, yield_disp: float, jtype: str, axis, pos, r
 def _rod(spec: ObjectSpec, n: int) -> ObjectModel:
     g, mat = spec.geometry, spec.material
     L, d = g.length, g.diameter
+    # segments no shorter than the rod is thick: the end capsules keep a shaft (a stubby hose of 6 diameters in
+    # 12 segments would have none) and neighbours overlap no more than a radius at a joint
+    n = max(3, min(n, int(L / d)))
     r, seg = d / 2, L / n
     k = mat.young_modulus * math.pi * d ** 4 / 64 / seg
     theta_y = 2 * mat.yield_strain * seg / d
