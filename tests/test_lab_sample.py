@@ -74,7 +74,8 @@ def test_the_class_check_follows_the_robot_not_the_material():
     assert "too stiff" in behaves_as("compressible", "box", {"x": 0.08, "y": 0.06, "z": 0.05}, E=6e6, **foam)
     foil = dict(E=6.9e10, ey=0.0005, density=2700, friction=0.5, robot=robot)
     assert behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 8e-5}, **foil) == ""
-    # 16 um kitchen foil is bent too gently by a fold that does not press the crease
+    # 16 um kitchen foil does not yield in the fold's loop, only once the crease is pressed, and then its flap
+    # is too limp to stand: the generator draws no such sheet as plastic
     assert "would not crease" in behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 1.6e-5}, **foil)
     # a thick plate of the same aluminium does not crease under this robot
     assert behaves_as("plastic", "sheet", {"length": 0.2, "width": 0.15, "thickness": 0.004}, **foil) != ""
@@ -83,6 +84,12 @@ def test_the_class_check_follows_the_robot_not_the_material():
     heavy = {"length": 0.2379, "width": 0.1143, "thickness": 0.0004}         # 0.012 N m against 0.015 to yield
     assert "too heavy" in behaves_as("plastic", "sheet", heavy, density=11340, **lead)
     assert behaves_as("plastic", "sheet", {**heavy, "length": 0.12}, density=11340, **lead) == ""
+    # a polyester film that the loop leaves elastic but the pressed crease would yield is not foldable
+    pet = dict(E=4.0e9, ey=0.03, density=1390, friction=0.4, robot=robot)
+    film = {"length": 0.2, "width": 0.15, "thickness": 0.00025}
+    assert 0.5 * 0.03 > film["thickness"] / (2 * film["length"] / robot.sheet_strips)   # the loop alone would not
+    assert "pressed fold would crease" in behaves_as("foldable", "sheet", film, **pet)
+    assert behaves_as("foldable", "sheet", {**film, "thickness": 0.00005}, **pet) == ""
 
 
 def test_materials_table_cites_a_source_for_every_material():

@@ -5,6 +5,8 @@ height, long side) and the world configuration; nothing reads the simulator. The
 
 - bend: both ends grasped; one end swept along a circular arc toward the other while its wrist turns;
 - fold: both edges grasped; one edge carried over the object onto the other, turning about the middle;
+  then, if it got there, the holding gripper lets go of its edge, presses the crease with its pad until it
+  feels the sheet and takes its edge again (:func:`crease_segments`);
 - push: a pad pressed down on the centre of the top, to a depth set as a fraction of the measured height.
 
 Recover reverses the deforming motion (part of the way for bend and fold), release lets go and lifts the
@@ -50,6 +52,7 @@ class Segment:
     duration: float
     poses: Callable[[float], dict[str, Pose]]     # progress in [0, 1] → commanded poses
     on_start: Callable[[], None] | None = None
+    stop: Stop | None = None                      # the segment's motion ends where this end effector feels a force
 
 
 @dataclass
@@ -58,6 +61,28 @@ class Plan:
     acting: str                                   # the end effector whose sensing is reported
     deform_travel: float                          # length of the commanded deforming motion, m
     force_limit: float | None = None              # N: the deforming motion stops where the acting arm feels this
+
+
+@dataclass
+class Stop:
+    """A motion that stops where an end effector feels a force: which one, the force (N), and where it stopped.
+
+    The station fills ``at`` while it plays the segment that carries it; the segments after read it.
+    """
+
+    ee: str
+    limit: float
+    at: Pose | None = None
+
+
+@dataclass
+class Hand:
+    """What a motion may do with the end effectors while it plays, and what the robot knows of its own arms."""
+
+    let_go: Callable[[str], None]                 # open one gripper
+    take_hold: Callable[[str], None]              # close it again on what it held before it let go
+    pad_touches: Callable[[str, bool], None]      # let its pad touch the object (or pass through it again)
+    reached: Callable[[str, Pose], bool]          # is the end effector (about) where it was sent
 
 
 @dataclass
@@ -98,13 +123,17 @@ def grasp_layout(action: ProbeAction, target: ProbeTarget, cfg: dict, table_h: f
 
 def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], grasp_points: dict[str, np.ndarray],
                 target: ProbeTarget, stopped: Callable[[], Pose | None], close_grippers: Callable[[], None],
-                open_grippers: Callable[[], None]) -> Plan:
+                open_grippers: Callable[[], None], hand: Hand | None = None) -> Plan:
     """The probe's motion, phase by phase, for the end effectors parked at ``parked``.
 
     ``stopped`` tells where a force-limited push stopped, once it has (the push holds and recovers from
     there); ``close_grippers`` and ``open_grippers`` are called at the start of deform and of release.
+    ``hand`` lets one gripper go, take hold again and touch with its pad, and tells whether an end effector got
+    where it was sent: a fold presses its crease with it (without one, or without ``actions.fold.crease``, the
+    fold goes straight from hold to recover).
     """
     act = cfg["actions"]
+    crease: list[Segment] = []
     homes = {ee: Pose(h.copy()) for ee, h in parked.items()}
     pre = {ee: Pose(p + np.array([0, 0, 0.03])) for ee, p in grasp_points.items()}
     at = {ee: Pose(p.copy()) for ee, p in grasp_points.items()}
@@ -165,6 +194,8 @@ def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], g
         travel = float(np.linalg.norm(over(th_max).pos - b_pos))
         acting = "ee_b"
         force_limit = None
+        if hand is not None and "crease" in fo:
+            crease = crease_segments(fo["crease"], at["ee_a"].pos, xc, r, deform(1.0), hand)
 
     # Letting go starts exactly where recover left every end effector: any other pose would make the
     # arm jump there first (for push, back down onto the object it has just left).
@@ -183,7 +214,71 @@ def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], g
         Segment("approach", act["approach"], approach),
         Segment("deform", act["deform"], deform, on_start=close_grippers),
         Segment("hold", act["hold"], lambda s: deform(1.0)),   # where deform ended (or stopped)
+        *crease,
         Segment("recover", act["recover"], recover),
         Segment("release", act["release"], release, on_start=open_grippers),
         Segment("settle_after", act["final_settle"], still(homes)),
     ], acting=acting, deform_travel=travel, force_limit=force_limit)
+
+
+def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, folded: dict[str, Pose],
+                    hand: Hand) -> list[Segment]:
+    """The holding gripper presses the fold's crease with its pad, as a person runs a finger along a fold.
+
+    Laid over without pressing, a sheet turns round a loop whose size its stiffness and weight set (a few
+    centimetres for foil, tens for paper), and a sheet that yields only where it is bent tight keeps next to
+    nothing of it. So the gripper that held the lower edge lets go, rises, comes down on the two layers with its
+    pad centred ``offset`` short of the fold line (never more than half of the way to its edge) until it feels
+    ``force`` newtons, holds, rises again and closes on its edge as before. The moving gripper keeps the folded
+    edge where the fold left it all along; the pad touches the sheet only between coming down and rising.
+
+    The press happens only if the moving gripper got where the fold sent it: a sheet too stiff to fold stopped
+    it on the way, and there is no crease to press.
+    """
+    lift = np.array([0.0, 0.0, c["lift"]])
+    up = grasp + lift
+    above = np.array([fold_x - min(c["offset"], 0.5 * half), grasp[1], up[2]])
+    # it comes down slowly, so that it stops soon after it first feels the sheet (a stiff one's loop stands
+    # centimetres high), and never squeezes the two layers to less than one layer's perceived height
+    floor = np.array([above[0], above[1], grasp[2]])
+    stop = Stop("ee_a", float(c["force"]))
+    state = {"pressing": False}
+    t = float(c["move"])
+
+    def start() -> None:
+        state["pressing"] = hand.reached("ee_b", folded["ee_b"])
+        if state["pressing"]:
+            hand.let_go("ee_a")
+
+    def path(points: list[np.ndarray]):
+        legs = len(points) - 1
+
+        def poses(s: float) -> dict[str, Pose]:
+            if not state["pressing"]:
+                return dict(folded)
+            if stop.at is not None and points[-1] is floor:
+                return {**folded, "ee_a": stop.at}                # it stays where it felt the sheet
+            pts = [stop.at.pos if p is floor and stop.at is not None else p for p in points]
+            k = min(int(s * legs), legs - 1)
+            return {**folded, "ee_a": lerp(Pose(pts[k]), Pose(pts[k + 1]), s * legs - k)}
+        return poses
+
+    def touching(on: bool) -> Callable[[], None]:
+        return lambda: hand.pad_touches("ee_a", on) if state["pressing"] else None
+
+    def regrasp() -> None:
+        if state["pressing"]:
+            hand.take_hold("ee_a")
+
+    return [
+        Segment("crease", 2 * t, path([grasp, up, above]), on_start=start),
+        Segment("crease", float(above[2] - floor[2]) / c["speed"], path([above, floor]), on_start=touching(True),
+                stop=stop),
+        Segment("crease", float(c["press"]), path([floor, floor])),
+        Segment("crease", t, path([floor, above])),
+        Segment("crease", 2 * t, path([above, up, grasp]), on_start=touching(False)),
+        # the arm settles on the edge before the gripper closes: closed early, it would hold the edge where the
+        # arm still was (millimetres up) and press it into the table as the arm came to rest
+        Segment("crease", t, path([grasp, grasp])),
+        Segment("crease", 0.05, path([grasp, grasp]), on_start=regrasp),
+    ]

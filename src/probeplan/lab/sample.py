@@ -202,7 +202,8 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
 
     Estimates, with safety factors of two to four so that no object sits near a class boundary:
     rods are cantilevers bent by the arm's force and wrist torque; sheets are plates folded about their
-    middle round a loop of about one strip of the chain model; solids are pressed by the pad (contact pressure) and, as a
+    middle round a loop of about one strip of the chain model, whose crease the robot then presses (a foldable
+    sheet must not yield even pressed; a plastic one must yield already in the loop); solids are pressed by the pad (contact pressure) and, as a
     whole, by the push's force over the part of their mean cross-section that carries it (the lab's load cone,
     :func:`.geometry.loaded_area`).
     """
@@ -244,9 +245,12 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
         L = s.get("length", s.get("diameter"))
         I = w * t ** 3 / 12
         M = F * L / 2 + T
-        # The fold lays one half over the other without pressing the crease: the sheet turns round a loop whose
-        # radius is about one strip of the lab's chain (L / 14: 1.5 cm for a 21 cm sheet), not a sharp crease.
-        strain_crease = t / (2 * L / robot.sheet_strips)
+        # The fold lays one half over the other: the sheet turns round a loop whose radius is about one strip of
+        # the lab's chain (L / 14: 1.5 cm for a 21 cm sheet). The robot then presses the crease, which can turn
+        # one joint of the chain by up to half a turn: a bend of π over one strip.
+        strip = L / robot.sheet_strips
+        strain_crease = t / (2 * strip)
+        strain_pressed = math.pi * t / (2 * strip)
         if cls == "rigid":
             if M / (E * I) * L / 2 > 0.03:
                 return "the arm would fold it visibly"
@@ -254,9 +258,9 @@ def behaves_as(cls: str, shape: str, s: dict[str, float], E: float, ey: float, d
                 return "the arm would yield it"
             return ""
         if cls == "foldable":
-            if ey > 0 and strain_crease > 0.5 * ey:
-                return "the fold would crease it"
-            if E * I / (L / robot.sheet_strips) > 0.25 * M:
+            if ey > 0 and strain_pressed > 0.5 * ey:
+                return "the pressed fold would crease it"
+            if E * I / strip > 0.25 * M:
                 return "too stiff for the arm to fold"
             return ""
         if cls == "plastic":

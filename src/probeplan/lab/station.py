@@ -19,8 +19,8 @@ from ..model import ProbeAction
 from .base import PHASES, ProbeFailed, ProbeFrame, ProbeRecord, ProbeTarget
 from .flex import FlexModel, flex_model, grasp_region
 from .geometry import ObjectModel, deformable_model
-from .mjcf import EE_JOINTS, GROUP_ENV, GROUP_HIDDEN, GROUP_OBJECT, GROUP_ROBOT, station_xml
-from .motion import Plan, Pose, grasp_layout, motion_plan
+from .mjcf import EE_JOINTS, GROUP_ENV, GROUP_HIDDEN, GROUP_OBJECT, GROUP_ROBOT, PAD_CONTYPE, station_xml
+from .motion import Hand, Plan, Pose, grasp_layout, motion_plan
 from .sensing import SensingRecorder, locate_on_table
 from .spec import ObjectSpec
 from .world import camera_poses, light_poses, rng_for
@@ -28,6 +28,9 @@ from .world import camera_poses, light_poses, rng_for
 EES = ("ee_a", "ee_b")
 #: The size of a recorded frame relative to a capture (half the width and height: cheap to render and store).
 FRAME_SCALE = 0.5
+#: m: an end effector this close to where it was sent got there (a fold's moving gripper that a stiff sheet
+#: stopped is a tenth of the way, 10-20 cm short; one that folded a sheet is within millimetres)
+REACHED = 0.03
 #: The views a recording keeps, by action: the side view shows every motion; from the top a bend sweeps and a
 #: fold flips the sheet, while a push is seen only as the pad's shadow, so it is not recorded from there.
 FRAME_VIEWS = {ProbeAction.BEND: ("side", "top"), ProbeAction.FOLD: ("side", "top"), ProbeAction.PUSH: ("side",)}
@@ -56,6 +59,7 @@ class Station:
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
         self.frames = max(0, int(frames))        # frames to record over the probe (0: none)
         self._stopped: Pose | None = None       # where a force-limited motion stopped, once it has
+        self._held: dict[str, list[int]] = {}            # gripper -> the grasp constraints it had when it let go
         self.object_states: dict[str, np.ndarray] = {}   # phase -> object body positions (see _keep_state)
         sim = cfg["simulation"]
         # The material model decides how the object is simulated; everything after this runs the same for both.
@@ -135,18 +139,25 @@ class Station:
 
     def plan(self) -> Plan:
         return motion_plan(self.action, self.cfg, self.homes, self.grasp_points, self.target,
-                           stopped=lambda: self._stopped, close_grippers=self._grasp, open_grippers=self._release)
+                           stopped=lambda: self._stopped, close_grippers=self._grasp, open_grippers=self._release,
+                           # a flex sheet's contact with the pad is too soft to press a crease into at its
+                           # resolution (the pad sinks through a paper's loop at under 1 N): it is folded unpressed
+                           hand=None if self.flex else Hand(self._release, self._take_hold, self._pad_touches,
+                                                            self._reached))
 
     # ------------------------------------------------------------------ grasping
 
-    def _grasp(self) -> None:
+    def _grasp(self, only: str | None = None) -> None:
+        """Close the grippers (or just ``only``) on what is within their reach."""
         import mujoco
 
         if self.flex:
-            self._grasp_flex()
+            self._grasp_flex(only)
             return
         m, d = self.model, self.data
         for ee, eq in self._weld.items():
+            if only is not None and ee != only:
+                continue
             if ee not in self.grasp_bodies:
                 continue                             # nothing of the object within this gripper's reach
             m.eq_obj2id[eq] = self._obj_bodies[self.grasp_bodies[ee]]
@@ -160,10 +171,12 @@ class Station:
             m.eq_data[eq, 6:10] = rel
             d.eq_active[eq] = 1
 
-    def _grasp_flex(self) -> None:
+    def _grasp_flex(self, only: str | None = None) -> None:
         """Close each gripper on the flex bodies inside its fingers' reach, holding them where they are in its frame."""
         m, d = self.model, self.data
         for ee, eqs in self._grips.items():
+            if only is not None and ee != only:
+                continue
             centre, half = grasp_region("side" if self.action is ProbeAction.FOLD and ee == "ee_b" else "top")
             b1 = self._ee_body[ee]
             R = d.xmat[b1].reshape(3, 3)
@@ -175,10 +188,53 @@ class Station:
                     m.eq_data[eq, 3:6] = 0.0        # ... and in the flex body's frame: the vertex (node) itself
                     d.eq_active[eq] = 1
 
-    def _release(self) -> None:
-        for eqs in self._grips.values():
-            for eq in eqs:
-                self.data.eq_active[eq] = 0
+    def _release(self, only: str | None = None) -> None:
+        """Open the grippers (or just ``only``), remembering what each held."""
+        for ee, eqs in self._grips.items():
+            if only is None or ee == only:
+                self._held[ee] = [eq for eq in eqs if self.data.eq_active[eq]]
+                for eq in eqs:
+                    self.data.eq_active[eq] = 0
+
+    def _take_hold(self, ee: str) -> None:
+        """Close ``ee`` again on what it held before it let go, where that is now in its frame.
+
+        Not on whatever is in reach: a fold lays the upper layer right over the lower edge, and a gripper
+        closing on both would hold the sheet folded.
+        """
+        import mujoco
+
+        m, d = self.model, self.data
+        b1 = self._ee_body[ee]
+        R = d.xmat[b1].reshape(3, 3)
+        for eq in self._held.get(ee, []):
+            b2 = m.eq_obj2id[eq]
+            if self.flex:
+                m.eq_data[eq, 0:3] = R.T @ (d.xpos[b2] - d.xpos[b1])
+                m.eq_data[eq, 3:6] = 0.0
+            else:
+                q1inv, rel = np.zeros(4), np.zeros(4)
+                mujoco.mju_negQuat(q1inv, d.xquat[b1])
+                mujoco.mju_mulQuat(rel, q1inv, d.xquat[b2])
+                m.eq_data[eq, 0:3] = 0.0
+                m.eq_data[eq, 3:6] = R.T @ (d.xpos[b2] - d.xpos[b1])
+                m.eq_data[eq, 6:10] = rel
+            d.eq_active[eq] = 1
+
+    def _reached(self, ee: str, pose: Pose) -> bool:
+        """Whether ``ee`` is within ``REACHED`` m of where it was sent (its own joint readings tell the robot)."""
+        return bool(np.linalg.norm(self.data.xpos[self._ee_body[ee]] - pose.pos) <= REACHED)
+
+    def _pad_touches(self, ee: str, touches: bool) -> None:
+        """Let ``ee``'s pad touch the object (a fold's crease press) or pass through it again."""
+        import mujoco
+
+        m = self.model
+        g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{ee}_pad")
+        m.geom_contype[g] = PAD_CONTYPE if touches else 0
+        # the collision broadphase filters on each body's union of its geoms' bits, compiled once
+        body = m.geom_bodyid[g]
+        m.body_contype[body] = np.bitwise_or.reduce(m.geom_contype[m.geom_bodyid == body])
 
     def _grippers_closed(self) -> float:
         """How many grippers hold something (0–2)."""
@@ -300,6 +356,10 @@ class Station:
                     # the arm feels the limit: it stops where it is commanded now instead of pressing on
                     p = poses[plan.acting]
                     self._stopped = Pose(p.pos.copy(), p.yaw, p.pitch)
+                if (seg.stop is not None and seg.stop.at is None
+                        and np.linalg.norm(d.actuator_force[self._act[seg.stop.ee][:3]]) > seg.stop.limit):
+                    p = poses[seg.stop.ee]
+                    seg.stop.at = Pose(p.pos.copy(), p.yaw, p.pitch)
                 if step % 10 == 0:
                     self._check(t)
                 if t >= next_frame - 1e-9 and len(frames) < self.frames:

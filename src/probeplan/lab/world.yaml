@@ -85,7 +85,12 @@ actions:
   release: 0.5
   final_settle: 0.7
   bend:   {angle: 170.0, recover_fraction: 0.5}   # total turning of the rod, and how much of it recover undoes before letting go
-  fold:   {angle: 172.0, recover_to: 70.0, clearance: 0.004}  # recover unfolds back past upright (90), then lets go
+  # recover unfolds back past upright (90), then lets go; before that the holding gripper presses the crease
+  # (motion.crease_segments): it rises `lift` m, comes down with its pad `offset` m short of the fold line until
+  # it feels `force` N (the last centimetre at `speed` m/s), holds `press` s and takes its edge again; `move` s
+  # per leg of the rest of the way
+  fold:   {angle: 172.0, recover_to: 70.0, clearance: 0.004,
+           crease: {lift: 0.05, offset: 0.02, force: 6.0, speed: 0.05, move: 0.15, press: 0.2}}
   # A push is force-limited: the pad goes no deeper once the arm feels force_limit (N), below the moving
   # arm's 25 N so that a stiff object stops it before the servo saturates; soft objects press at 19 N or less.
   push:   {depth_fraction: 0.45, clearance: 0.01, force_limit: 22.0}

@@ -15,3 +15,5 @@ labels:
   lookalike_hard: is_rigid
   lookalike_foam: is_compressible
   lookalike_dough: is_plastic
+  printer_paper: is_plastic
+  short_hose: is_bendable
