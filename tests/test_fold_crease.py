@@ -64,15 +64,18 @@ def test_a_cloth_unfolds_flat_after_its_crease_was_pressed():
 
 
 class FakeHand:
-    def __init__(self, reached: bool):
+    def __init__(self, reached: bool, pad_clear: bool = True):
         self.calls: list[tuple] = []
-        self._reached = reached
+        self._reached, self._clear = reached, pad_clear
+
+    def _pad(self, ee: str, on: bool) -> bool:
+        self.calls.append(("pad", ee, on))
+        return self._clear or not on
 
     def hand(self) -> Hand:
         return Hand(let_go=lambda ee: self.calls.append(("let_go", ee)),
                     take_hold=lambda ee: self.calls.append(("take_hold", ee)),
-                    pad_touches=lambda ee, on: self.calls.append(("pad", ee, on)),
-                    reached=lambda ee, pose: self._reached)
+                    pad_touches=self._pad, reached=lambda ee, pose: self._reached)
 
 
 CREASE = {"lift": 0.05, "offset": 0.02, "force": 6.0, "speed": 0.05, "move": 0.15, "press": 0.2}
@@ -127,3 +130,44 @@ def test_a_short_sheet_is_pressed_no_further_than_half_way_to_its_edge():
     folded = {"ee_a": Pose(grasp.copy()), "ee_b": FOLDED["ee_b"]}
     poses = play(crease_segments(CREASE, grasp, fold_x=0.0, half=0.02, folded=folded, hand=fake.hand()))
     assert {round(p["ee_a"].pos[0], 6) for p in poses[20:60]} == {-0.01}   # coming down and pressing
+
+
+def test_a_pad_that_cannot_touch_where_it_came_in_does_not_come_down():
+    # the station refuses to make the pad solid inside the object (a tall loop): the arm waits above and
+    # takes its edge again
+    fake = FakeHand(reached=True, pad_clear=False)
+    segments = crease_segments(CREASE, GRASP, fold_x=0.0, half=0.08, folded=FOLDED, hand=fake.hand())
+    poses = play(segments)
+    assert [c[0] for c in fake.calls] == ["let_go", "pad", "take_hold"]
+    above = poses[19]["ee_a"].pos
+    assert above[2] == pytest.approx(GRASP[2] + CREASE["lift"])
+    assert all(np.allclose(p["ee_a"].pos, above) for p in poses[20:80])   # no descent, no press
+    assert np.allclose(poses[-1]["ee_a"].pos, GRASP)
+
+
+def test_the_station_keeps_the_pad_from_turning_solid_inside_the_sheet():
+    from probeplan.lab.base import ProbeTarget
+    from probeplan.lab.probing import Station
+    from probeplan.model import ProbeAction
+
+    spec = load_spec_file(EVERYDAY / "printer_paper.yaml")
+    ex, ey, ez = spec.geometry.extents()
+    station = Station(spec, ProbeTarget((0.0, 0.0), (ex, ey), ez, spec.dimension, spec.name), ProbeAction.FOLD,
+                      world_config(), 0, spec.name)
+    import mujoco
+
+    m, d = station.model, station.data
+    pad = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "ee_a_pad")
+    arm = m.geom_bodyid[pad]
+    strip_x = float(d.xpos[station._obj_bodies[3]][0])
+
+    def move_to(z: float) -> None:
+        station._command({"ee_a": Pose(np.array([strip_x, 0.0, z]))})
+        for _ in range(400):
+            mujoco.mj_step(m, d)
+
+    move_to(station.table_h - 0.0005)           # down through the sheet lying on the table, the pad not solid
+    assert d.xpos[arm][2] < station.table_h + 0.004
+    assert station._pad_touches("ee_a", True) is False and m.geom_contype[pad] == 0
+    move_to(station.table_h + 0.05)             # clear of it
+    assert station._pad_touches("ee_a", True) is True and m.geom_contype[pad] != 0

@@ -81,7 +81,7 @@ class Hand:
 
     let_go: Callable[[str], None]                 # open one gripper
     take_hold: Callable[[str], None]              # close it again on what it held before it let go
-    pad_touches: Callable[[str, bool], None]      # let its pad touch the object (or pass through it again)
+    pad_touches: Callable[[str, bool], bool]      # let its pad touch the object (or pass through it): did it
     reached: Callable[[str, Pose], bool]          # is the end effector (about) where it was sent
 
 
@@ -242,7 +242,7 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, fold
     # centimetres high), and never squeezes the two layers to less than one layer's perceived height
     floor = np.array([above[0], above[1], grasp[2]])
     stop = Stop("ee_a", float(c["force"]))
-    state = {"pressing": False}
+    state = {"pressing": False, "touching": False}
     t = float(c["move"])
 
     def start() -> None:
@@ -258,13 +258,20 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, fold
                 return dict(folded)
             if stop.at is not None and points[-1] is floor:
                 return {**folded, "ee_a": stop.at}                # it stays where it felt the sheet
-            pts = [stop.at.pos if p is floor and stop.at is not None else p for p in points]
+            # where it pressed: where it felt the sheet, or nowhere (above) if its pad could not touch
+            low = above if not state["touching"] else (stop.at.pos if stop.at is not None else floor)
+            pts = [low if p is floor else p for p in points]
             k = min(int(s * legs), legs - 1)
             return {**folded, "ee_a": lerp(Pose(pts[k]), Pose(pts[k + 1]), s * legs - k)}
         return poses
 
-    def touching(on: bool) -> Callable[[], None]:
-        return lambda: hand.pad_touches("ee_a", on) if state["pressing"] else None
+    def touch() -> None:
+        # a pad that cannot touch the sheet here (it came in inside a tall loop) does not come down
+        state["touching"] = state["pressing"] and hand.pad_touches("ee_a", True)
+
+    def untouch() -> None:
+        if state["touching"]:
+            hand.pad_touches("ee_a", False)
 
     def regrasp() -> None:
         if state["pressing"]:
@@ -272,11 +279,11 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, fold
 
     return [
         Segment("crease", 2 * t, path([grasp, up, above]), on_start=start),
-        Segment("crease", float(above[2] - floor[2]) / c["speed"], path([above, floor]), on_start=touching(True),
+        Segment("crease", float(above[2] - floor[2]) / c["speed"], path([above, floor]), on_start=touch,
                 stop=stop),
         Segment("crease", float(c["press"]), path([floor, floor])),
         Segment("crease", t, path([floor, above])),
-        Segment("crease", 2 * t, path([above, up, grasp]), on_start=touching(False)),
+        Segment("crease", 2 * t, path([above, up, grasp]), on_start=untouch),
         # the arm settles on the edge before the gripper closes: closed early, it would hold the edge where the
         # arm still was (millimetres up) and press it into the table as the arm came to rest
         Segment("crease", t, path([grasp, grasp])),

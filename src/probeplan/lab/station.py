@@ -31,6 +31,8 @@ FRAME_SCALE = 0.5
 #: m: an end effector this close to where it was sent got there (a fold's moving gripper that a stiff sheet
 #: stopped is a tenth of the way, 10-20 cm short; one that folded a sheet is within millimetres)
 REACHED = 0.03
+#: m: how far :func:`mujoco.mj_geomDistance` looks when checking that the pad is clear of the object
+PAD_CLEARANCE = 0.01
 #: The views a recording keeps, by action: the side view shows every motion; from the top a bend sweeps and a
 #: fold flips the sheet, while a push is seen only as the pad's shadow, so it is not recorded from there.
 FRAME_VIEWS = {ProbeAction.BEND: ("side", "top"), ProbeAction.FOLD: ("side", "top"), ProbeAction.PUSH: ("side",)}
@@ -225,16 +227,26 @@ class Station:
         """Whether ``ee`` is within ``REACHED`` m of where it was sent (its own joint readings tell the robot)."""
         return bool(np.linalg.norm(self.data.xpos[self._ee_body[ee]] - pose.pos) <= REACHED)
 
-    def _pad_touches(self, ee: str, touches: bool) -> None:
-        """Let ``ee``'s pad touch the object (a fold's crease press) or pass through it again."""
+    def _pad_touches(self, ee: str, touches: bool) -> bool:
+        """Let ``ee``'s pad touch the object (a fold's crease press) or pass through it again; whether it does.
+
+        A real pad is solid all the time; here it passes through the object while the grippers hold and fold
+        it, and becomes solid again only where it is clear of the object. Made solid inside it (a stiff sheet's
+        loop standing taller than the pad came in: a 4 mm neoprene sheet of 40 cm) it would throw the sheet off
+        the table, so it then stays as it is and the press does not happen.
+        """
         import mujoco
 
-        m = self.model
+        m, d = self.model, self.data
         g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{ee}_pad")
+        if touches and any(mujoco.mj_geomDistance(m, d, g, int(o), PAD_CLEARANCE, None) < 0
+                           for o in np.nonzero(self._is_obj_geom)[0]):
+            return False
         m.geom_contype[g] = PAD_CONTYPE if touches else 0
         # the collision broadphase filters on each body's union of its geoms' bits, compiled once
         body = m.geom_bodyid[g]
         m.body_contype[body] = np.bitwise_or.reduce(m.geom_contype[m.geom_bodyid == body])
+        return touches
 
     def _grippers_closed(self) -> float:
         """How many grippers hold something (0–2)."""
