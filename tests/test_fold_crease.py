@@ -124,12 +124,19 @@ def test_no_press_when_the_fold_did_not_reach_its_end():
     assert all(np.allclose(p["ee_a"].pos, GRASP) for p in poses)
 
 
-def test_a_short_sheet_is_pressed_no_further_than_half_way_to_its_edge():
+def test_a_sheet_too_short_for_the_pad_is_not_pressed():
+    # grasped 1.5 cm from the fold line, the pad 2 cm short of it would come down on the sheet's loop
     fake = FakeHand(reached=True)
-    grasp = np.array([-0.02, 0.0, 0.751])
+    grasp = np.array([-0.015, 0.0, 0.751])
     folded = {"ee_a": Pose(grasp.copy()), "ee_b": FOLDED["ee_b"]}
-    poses = play(crease_segments(CREASE, grasp, fold_x=0.0, half=0.02, folded=folded, hand=fake.hand()))
-    assert {round(p["ee_a"].pos[0], 6) for p in poses[20:60]} == {-0.01}   # coming down and pressing
+    poses = play(crease_segments(CREASE, grasp, fold_x=0.0, half=0.015, folded=folded, hand=fake.hand()))
+    assert fake.calls == [] and all(np.allclose(p["ee_a"].pos, grasp) for p in poses)
+    fake = FakeHand(reached=True)
+    grasp = np.array([-0.025, 0.0, 0.751])
+    folded = {"ee_a": Pose(grasp.copy()), "ee_b": FOLDED["ee_b"]}
+    poses = play(crease_segments(CREASE, grasp, fold_x=0.0, half=0.025, folded=folded, hand=fake.hand()))
+    assert fake.calls[0] == ("let_go", "ee_a")
+    assert {round(p["ee_a"].pos[0], 6) for p in poses[20:60]} == {-0.02}   # coming down and pressing
 
 
 def test_a_pad_that_cannot_touch_where_it_came_in_does_not_come_down():

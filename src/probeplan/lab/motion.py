@@ -228,16 +228,17 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, fold
     Laid over without pressing, a sheet turns round a loop whose size its stiffness and weight set (a few
     centimetres for foil, tens for paper), and a sheet that yields only where it is bent tight keeps next to
     nothing of it. So the gripper that held the lower edge lets go, rises, comes down on the two layers with its
-    pad centred ``offset`` short of the fold line (never more than half of the way to its edge) until it feels
+    pad centred ``offset`` short of the fold line (a little more than the pad's radius) until it feels
     ``force`` newtons, holds, rises again and closes on its edge as before. The moving gripper keeps the folded
     edge where the fold left it all along; the pad touches the sheet only between coming down and rising.
 
-    The press happens only if the moving gripper got where the fold sent it: a sheet too stiff to fold stopped
-    it on the way, and there is no crease to press.
+    The press happens only if the moving gripper got where the fold sent it (a sheet too stiff to fold stopped
+    it on the way, and there is no crease to press) and if the grasp is at least ``offset`` from the fold line
+    (``half``: the distance from either grasp to the fold line).
     """
     lift = np.array([0.0, 0.0, c["lift"]])
     up = grasp + lift
-    above = np.array([fold_x - min(c["offset"], 0.5 * half), grasp[1], up[2]])
+    above = np.array([fold_x - c["offset"], grasp[1], up[2]])
     # it comes down slowly, so that it stops soon after it first feels the sheet (a stiff one's loop stands
     # centimetres high), and never squeezes the two layers to less than one layer's perceived height
     floor = np.array([above[0], above[1], grasp[2]])
@@ -246,7 +247,9 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, fold
     t = float(c["move"])
 
     def start() -> None:
-        state["pressing"] = hand.reached("ee_b", folded["ee_b"])
+        # a sheet whose grasp is nearer the fold line than the press would come is too short to press: the pad
+        # would come down on its loop (a 7 cm cloth strip's stood up under it and went through it)
+        state["pressing"] = half >= c["offset"] and hand.reached("ee_b", folded["ee_b"])
         if state["pressing"]:
             hand.let_go("ee_a")
 
