@@ -149,46 +149,47 @@ class Station:
 
     # ------------------------------------------------------------------ grasping
 
-    def _grasp(self, only: str | None = None) -> None:
-        """Close the grippers (or just ``only``) on what is within their reach."""
-        import mujoco
-
+    def _grasp(self) -> None:
         if self.flex:
-            self._grasp_flex(only)
+            self._grasp_flex()
             return
-        m, d = self.model, self.data
         for ee, eq in self._weld.items():
-            if only is not None and ee != only:
-                continue
             if ee not in self.grasp_bodies:
                 continue                             # nothing of the object within this gripper's reach
-            m.eq_obj2id[eq] = self._obj_bodies[self.grasp_bodies[ee]]
-            b1, b2 = m.eq_obj1id[eq], m.eq_obj2id[eq]
-            q1inv = np.zeros(4)
-            mujoco.mju_negQuat(q1inv, d.xquat[b1])
-            rel = np.zeros(4)
-            mujoco.mju_mulQuat(rel, q1inv, d.xquat[b2])
-            m.eq_data[eq, 0:3] = 0.0
-            m.eq_data[eq, 3:6] = d.xmat[b1].reshape(3, 3).T @ (d.xpos[b2] - d.xpos[b1])
-            m.eq_data[eq, 6:10] = rel
-            d.eq_active[eq] = 1
+            self.model.eq_obj2id[eq] = self._obj_bodies[self.grasp_bodies[ee]]
+            self._hold_where_it_is(eq)
 
-    def _grasp_flex(self, only: str | None = None) -> None:
+    def _grasp_flex(self) -> None:
         """Close each gripper on the flex bodies inside its fingers' reach, holding them where they are in its frame."""
         m, d = self.model, self.data
         for ee, eqs in self._grips.items():
-            if only is not None and ee != only:
-                continue
             centre, half = grasp_region("side" if self.action is ProbeAction.FOLD and ee == "ee_b" else "top")
             b1 = self._ee_body[ee]
             R = d.xmat[b1].reshape(3, 3)
             for eq in eqs:
-                b2 = m.eq_obj2id[eq]
-                local = R.T @ (d.xpos[b2] - d.xpos[b1])
-                if np.all(np.abs(local - centre) <= half):
-                    m.eq_data[eq, 0:3] = local      # connect anchor in the gripper's frame
-                    m.eq_data[eq, 3:6] = 0.0        # ... and in the flex body's frame: the vertex (node) itself
-                    d.eq_active[eq] = 1
+                if np.all(np.abs(R.T @ (d.xpos[m.eq_obj2id[eq]] - d.xpos[b1]) - centre) <= half):
+                    self._hold_where_it_is(eq)
+
+    def _hold_where_it_is(self, eq: int) -> None:
+        """Switch on grasp constraint ``eq``, holding its piece of the object where it is now in the gripper's frame:
+        a chain piece by a weld at its present relative pose, a flex body (vertex, node) by a connect anchored
+        where it is."""
+        import mujoco
+
+        m, d = self.model, self.data
+        b1, b2 = m.eq_obj1id[eq], m.eq_obj2id[eq]
+        local = d.xmat[b1].reshape(3, 3).T @ (d.xpos[b2] - d.xpos[b1])
+        if self.flex:
+            m.eq_data[eq, 0:3] = local               # connect anchor in the gripper's frame
+            m.eq_data[eq, 3:6] = 0.0                 # ... and in the flex body's frame: the body itself
+        else:
+            q1inv, rel = np.zeros(4), np.zeros(4)
+            mujoco.mju_negQuat(q1inv, d.xquat[b1])
+            mujoco.mju_mulQuat(rel, q1inv, d.xquat[b2])
+            m.eq_data[eq, 0:3] = 0.0
+            m.eq_data[eq, 3:6] = local
+            m.eq_data[eq, 6:10] = rel
+        d.eq_active[eq] = 1
 
     def _release(self, only: str | None = None) -> None:
         """Open the grippers (or just ``only``), remembering what each held."""
@@ -204,24 +205,8 @@ class Station:
         Not on whatever is in reach: a fold lays the upper layer right over the lower edge, and a gripper
         closing on both would hold the sheet folded.
         """
-        import mujoco
-
-        m, d = self.model, self.data
-        b1 = self._ee_body[ee]
-        R = d.xmat[b1].reshape(3, 3)
         for eq in self._held.get(ee, []):
-            b2 = m.eq_obj2id[eq]
-            if self.flex:
-                m.eq_data[eq, 0:3] = R.T @ (d.xpos[b2] - d.xpos[b1])
-                m.eq_data[eq, 3:6] = 0.0
-            else:
-                q1inv, rel = np.zeros(4), np.zeros(4)
-                mujoco.mju_negQuat(q1inv, d.xquat[b1])
-                mujoco.mju_mulQuat(rel, q1inv, d.xquat[b2])
-                m.eq_data[eq, 0:3] = 0.0
-                m.eq_data[eq, 3:6] = R.T @ (d.xpos[b2] - d.xpos[b1])
-                m.eq_data[eq, 6:10] = rel
-            d.eq_active[eq] = 1
+            self._hold_where_it_is(eq)
 
     def _reached(self, ee: str, pose: Pose) -> bool:
         """Whether ``ee`` is within ``REACHED`` m of where it was sent (its own joint readings tell the robot)."""
