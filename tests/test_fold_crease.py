@@ -99,7 +99,7 @@ def play(segments):
 
 def test_the_press_lets_go_presses_where_it_felt_the_sheet_and_takes_hold_again():
     fake = FakeHand(reached=True)
-    segments = crease_segments(CREASE, GRASP, fold_x=0.0, half=0.08, folded=FOLDED, hand=fake.hand())
+    segments = crease_segments(CREASE, GRASP, fold_x=0.0, half=0.08, pad_radius=0.018, folded=FOLDED, hand=fake.hand())
     poses = play(segments)
     pressing = poses[20:60]                                         # coming down, and holding
     assert [c[0] for c in fake.calls] == ["let_go", "pad", "pad", "take_hold"]
@@ -119,31 +119,32 @@ def test_the_press_lets_go_presses_where_it_felt_the_sheet_and_takes_hold_again(
 
 def test_no_press_when_the_fold_did_not_reach_its_end():
     fake = FakeHand(reached=False)
-    poses = play(crease_segments(CREASE, GRASP, fold_x=0.0, half=0.08, folded=FOLDED, hand=fake.hand()))
+    poses = play(crease_segments(CREASE, GRASP, fold_x=0.0, half=0.08, pad_radius=0.018, folded=FOLDED, hand=fake.hand()))
     assert fake.calls == []
     assert all(np.allclose(p["ee_a"].pos, GRASP) for p in poses)
 
 
 def test_a_sheet_too_short_for_the_pad_is_not_pressed():
-    # grasped 1.5 cm from the fold line, the pad 2 cm short of it would come down on the sheet's loop
-    fake = FakeHand(reached=True)
-    grasp = np.array([-0.015, 0.0, 0.751])
-    folded = {"ee_a": Pose(grasp.copy()), "ee_b": FOLDED["ee_b"]}
-    poses = play(crease_segments(CREASE, grasp, fold_x=0.0, half=0.015, folded=folded, hand=fake.hand()))
-    assert fake.calls == [] and all(np.allclose(p["ee_a"].pos, grasp) for p in poses)
-    fake = FakeHand(reached=True)
-    grasp = np.array([-0.025, 0.0, 0.751])
-    folded = {"ee_a": Pose(grasp.copy()), "ee_b": FOLDED["ee_b"]}
-    poses = play(crease_segments(CREASE, grasp, fold_x=0.0, half=0.025, folded=folded, hand=fake.hand()))
-    assert fake.calls[0] == ("let_go", "ee_a")
-    assert {round(p["ee_a"].pos[0], 6) for p in poses[20:60]} == {-0.02}   # coming down and pressing
+    # grasped 3 cm from the fold line: the 1.8 cm pad centred 2 cm short of it would reach past the edge's grasp
+    # onto the loop; grasped 4 cm from it, the pad fits
+    for half, pressed in ((0.03, False), (0.04, True)):
+        fake = FakeHand(reached=True)
+        grasp = np.array([-half, 0.0, 0.751])
+        folded = {"ee_a": Pose(grasp.copy()), "ee_b": FOLDED["ee_b"]}
+        poses = play(crease_segments(CREASE, grasp, fold_x=0.0, half=half, pad_radius=0.018, folded=folded,
+                                     hand=fake.hand()))
+        if pressed:
+            assert fake.calls[0] == ("let_go", "ee_a")
+            assert {round(p["ee_a"].pos[0], 6) for p in poses[20:60]} == {-0.02}   # coming down and pressing
+        else:
+            assert fake.calls == [] and all(np.allclose(p["ee_a"].pos, grasp) for p in poses)
 
 
 def test_a_pad_that_cannot_touch_where_it_came_in_does_not_come_down():
     # the station refuses to make the pad solid inside the object (a tall loop): the arm waits above and
     # takes its edge again
     fake = FakeHand(reached=True, pad_clear=False)
-    segments = crease_segments(CREASE, GRASP, fold_x=0.0, half=0.08, folded=FOLDED, hand=fake.hand())
+    segments = crease_segments(CREASE, GRASP, fold_x=0.0, half=0.08, pad_radius=0.018, folded=FOLDED, hand=fake.hand())
     poses = play(segments)
     assert [c[0] for c in fake.calls] == ["let_go", "pad", "take_hold"]
     above = poses[19]["ee_a"].pos

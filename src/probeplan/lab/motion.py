@@ -195,7 +195,8 @@ def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], g
         acting = "ee_b"
         force_limit = None
         if hand is not None and "crease" in fo:
-            crease = crease_segments(fo["crease"], at["ee_a"].pos, xc, r, deform(1.0), hand)
+            crease = crease_segments(fo["crease"], at["ee_a"].pos, xc, r, float(cfg["end_effector"]["pad_radius"]),
+                                     deform(1.0), hand)
 
     # Letting go starts exactly where recover left every end effector: any other pose would make the
     # arm jump there first (for push, back down onto the object it has just left).
@@ -221,8 +222,8 @@ def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], g
     ], acting=acting, deform_travel=travel, force_limit=force_limit)
 
 
-def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, folded: dict[str, Pose],
-                    hand: Hand) -> list[Segment]:
+def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, pad_radius: float,
+                    folded: dict[str, Pose], hand: Hand) -> list[Segment]:
     """The holding gripper presses the fold's crease with its pad, as a person runs a finger along a fold.
 
     Laid over without pressing, a sheet turns round a loop whose size its stiffness and weight set (a few
@@ -233,8 +234,8 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, fold
     edge where the fold left it all along; the pad touches the sheet only between coming down and rising.
 
     The press happens only if the moving gripper got where the fold sent it (a sheet too stiff to fold stopped
-    it on the way, and there is no crease to press) and if the grasp is at least ``offset`` from the fold line
-    (``half``: the distance from either grasp to the fold line).
+    it on the way, and there is no crease to press) and if the whole pad fits between the grasp and the fold
+    line (``half``: the distance from either grasp to the fold line).
     """
     lift = np.array([0.0, 0.0, c["lift"]])
     up = grasp + lift
@@ -247,9 +248,9 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, fold
     t = float(c["move"])
 
     def start() -> None:
-        # a sheet whose grasp is nearer the fold line than the press would come is too short to press: the pad
-        # would come down on its loop (a 7 cm cloth strip's stood up under it and went through it)
-        state["pressing"] = half >= c["offset"] and hand.reached("ee_b", folded["ee_b"])
+        # a sheet too short for the pad between its edge and the fold line is not pressed: the pad would come
+        # down on its loop (5-7 cm cloth strips and discs stood theirs up under it, and it went through them)
+        state["pressing"] = half >= c["offset"] + pad_radius and hand.reached("ee_b", folded["ee_b"])
         if state["pressing"]:
             hand.let_go("ee_a")
 
