@@ -65,7 +65,8 @@ def test_a_large_limp_cloth_lies_flat_again_and_is_decided_foldable():
     record, fid = probe_with_state(spec, seed=1)
     assert judge("foldable", fid) == "", fid
     assert decide(record, "white_2D_rectangle").property is Property.FOLDABLE
-    # as a chain the same cloth falls back onto itself: it looks as if it kept its fold
-    record, fid = probe_with_state(_with_model(spec, "chain"), seed=1)
+    # as a chain the same cloth can fall back onto itself (seed 3; with the crease press most seeds lie flat,
+    # docs/lab.md): it looks as if it kept its fold
+    record, fid = probe_with_state(_with_model(spec, "chain"), seed=3)
     assert judge("foldable", fid) != "" and fid.kept > 0.3
     assert decide(record, "white_2D_rectangle").property is Property.PLASTIC
