@@ -179,3 +179,26 @@ def test_the_station_keeps_the_pad_from_turning_solid_inside_the_sheet():
     assert station._pad_touches("ee_a", True) is False and m.geom_contype[pad] == 0
     move_to(station.table_h + 0.05)             # clear of it
     assert station._pad_touches("ee_a", True) is True and m.geom_contype[pad] != 0
+
+
+NAPKIN = {"name": "napkin_40", "geometry": {"shape": "sheet", "length": 0.40, "width": 0.40, "thickness": 0.0004},
+          "appearance": {"rgba": [0.95, 0.95, 0.95, 1.0]},
+          "material": {"young_modulus": 5.0e6, "damping": 0.05, "yield_strain": 0, "poisson": 0.3, "mass": 0.02,
+                       "friction": 0.9}}
+
+
+def test_a_large_napkin_whose_edge_whips_when_let_go_is_probed_and_unfolds(tmp_path):
+    # a 40 cm cotton napkin (a chain: 14 sag lengths); on this scene seed its free edge hits the table at
+    # 6.4 m/s after the release, which the lab's old 6 m/s limit took for a blow-up
+    import yaml
+
+    from probeplan.bench import stages
+    from probeplan.reasoner.probing.measured import MeasuredProber
+
+    path = tmp_path / "napkin_40.yaml"
+    path.write_text(yaml.safe_dump(NAPKIN))
+    with stages.open_lab() as lab:
+        probe = stages.probe_object(str(path), 1586748554, name=None, lab=lab)
+    speed = world_config()["simulation"]["max_speed"]
+    assert 6.4 < speed
+    assert MeasuredProber().decide(probe.record, probe.name).property.value == "is_foldable"
