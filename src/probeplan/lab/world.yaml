@@ -103,7 +103,8 @@ simulation:
   # Instability checks; a probe that trips one fails with the object's name.
   # m/s of any object body. A limp sheet's free edge, let go at the end of recover, whips onto the table at up
   # to 6.4 m/s (the chain falls without air to slow it): a 40 cm napkin and a 40 cm, 4 mm neoprene sheet tripped
-  # a 6 m/s limit and were decided right without it. Blow-ups run to tens of m/s and more.
+  # a 6 m/s limit and were decided right without it. A rod that snaps back faster is given a shorter step
+  # (ranges.timestep_for), and a part passing through the table trips max_penetration.
   max_speed: 10.0
   max_penetration: 0.006                  # m into the table or another geom
   max_escape: 0.5                         # m an object may travel from the station centre
