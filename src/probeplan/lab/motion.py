@@ -60,7 +60,6 @@ class Plan:
     segments: list[Segment]
     acting: str                                   # the end effector whose sensing is reported
     deform_travel: float                          # length of the commanded deforming motion, m
-    force_limit: float | None = None              # N: the deforming motion stops where the acting arm feels this
 
 
 @dataclass
@@ -122,18 +121,19 @@ def grasp_layout(action: ProbeAction, target: ProbeTarget, cfg: dict, table_h: f
 
 
 def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], grasp_points: dict[str, np.ndarray],
-                target: ProbeTarget, stopped: Callable[[], Pose | None], close_grippers: Callable[[], None],
-                open_grippers: Callable[[], None], hand: Hand | None = None) -> Plan:
+                target: ProbeTarget, close_grippers: Callable[[], None], open_grippers: Callable[[], None],
+                hand: Hand | None = None) -> Plan:
     """The probe's motion, phase by phase, for the end effectors parked at ``parked``.
 
-    ``stopped`` tells where a force-limited push stopped, once it has (the push holds and recovers from
-    there); ``close_grippers`` and ``open_grippers`` are called at the start of deform and of release.
+    A push is force-limited: its deform segment carries a :class:`Stop`, and it holds and recovers from where
+    that stopped. ``close_grippers`` and ``open_grippers`` are called at the start of deform and of release.
     ``hand`` lets one gripper go, take hold again and touch with its pad, and tells whether an end effector got
     where it was sent: a fold presses its crease with it (without one, or without ``actions.fold.crease``, the
     fold goes straight from hold to recover).
     """
     act = cfg["actions"]
     crease: list[Segment] = []
+    deform_stop: Stop | None = None
     homes = {ee: Pose(h.copy()) for ee, h in parked.items()}
     pre = {ee: Pose(p + np.array([0, 0, 0.03])) for ee, p in grasp_points.items()}
     at = {ee: Pose(p.copy()) for ee, p in grasp_points.items()}
@@ -152,11 +152,11 @@ def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], g
         low = Pose(start.pos - np.array([0, 0, p["clearance"] + depth]))
         # Force-limited: once the pad feels the limit it goes no deeper (the station records where), holds
         # there, and recovers from there.
-        deform = lambda s: {**homes, "ee_a": stopped() or lerp(start, low, s)}  # noqa: E731
-        recover = lambda s: {**homes, "ee_a": lerp(stopped() or low, start, s)}  # noqa: E731
+        stop = deform_stop = Stop("ee_a", float(p["force_limit"]))
+        deform = lambda s: {**homes, "ee_a": stop.at or lerp(start, low, s)}  # noqa: E731
+        recover = lambda s: {**homes, "ee_a": lerp(stop.at or low, start, s)}  # noqa: E731
         travel = float(depth)  # what counts is how far below the top the pad is told to go
         acting = "ee_a"
-        force_limit = float(p["force_limit"])
     elif action is ProbeAction.BEND:
         b = act["bend"]
         phi_max = math.radians(b["angle"])
@@ -175,7 +175,6 @@ def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], g
         recover = lambda s: {"ee_a": at["ee_a"], "ee_b": arc(phi_max + (back_to - phi_max) * smooth(s))}  # noqa: E731
         travel = float(np.linalg.norm(arc(phi_max).pos - b_pos))
         acting = "ee_b"
-        force_limit = None
     else:
         fo = act["fold"]
         th_max, th_back = math.radians(fo["angle"]), math.radians(fo["recover_to"])
@@ -193,7 +192,6 @@ def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], g
         recover = lambda s: {"ee_a": at["ee_a"], "ee_b": over(th_max + (th_back - th_max) * smooth(s))}  # noqa: E731
         travel = float(np.linalg.norm(over(th_max).pos - b_pos))
         acting = "ee_b"
-        force_limit = None
         if hand is not None and "crease" in fo:
             crease = crease_segments(fo["crease"], at["ee_a"].pos, xc, r, float(cfg["end_effector"]["pad_radius"]),
                                      deform(1.0), hand)
@@ -213,13 +211,13 @@ def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], g
     return Plan([
         Segment("settle", act["settle"], still(homes)),
         Segment("approach", act["approach"], approach),
-        Segment("deform", act["deform"], deform, on_start=close_grippers),
+        Segment("deform", act["deform"], deform, on_start=close_grippers, stop=deform_stop),
         Segment("hold", act["hold"], lambda s: deform(1.0)),   # where deform ended (or stopped)
         *crease,
         Segment("recover", act["recover"], recover),
         Segment("release", act["release"], release, on_start=open_grippers),
         Segment("settle_after", act["final_settle"], still(homes)),
-    ], acting=acting, deform_travel=travel, force_limit=force_limit)
+    ], acting=acting, deform_travel=travel)
 
 
 def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, pad_radius: float,
@@ -237,8 +235,7 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, pad_
     it on the way, and there is no crease to press) and if the whole pad fits between the grasp and the fold
     line (``half``: the distance from either grasp to the fold line).
     """
-    lift = np.array([0.0, 0.0, c["lift"]])
-    up = grasp + lift
+    up = grasp + np.array([0.0, 0.0, c["lift"]])
     above = np.array([fold_x - c["offset"], grasp[1], up[2]])
     # it comes down slowly, so that it stops soon after it first feels the sheet (a stiff one's loop stands
     # centimetres high), and never squeezes the two layers to less than one layer's perceived height
@@ -254,21 +251,6 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, pad_
         if state["pressing"]:
             hand.let_go("ee_a")
 
-    def path(points: list[np.ndarray]):
-        legs = len(points) - 1
-
-        def poses(s: float) -> dict[str, Pose]:
-            if not state["pressing"]:
-                return dict(folded)
-            if stop.at is not None and points[-1] is floor:
-                return {**folded, "ee_a": stop.at}                # it stays where it felt the sheet
-            # where it pressed: where it felt the sheet, or nowhere (above) if its pad could not touch
-            low = above if not state["touching"] else (stop.at.pos if stop.at is not None else floor)
-            pts = [low if p is floor else p for p in points]
-            k = min(int(s * legs), legs - 1)
-            return {**folded, "ee_a": lerp(Pose(pts[k]), Pose(pts[k + 1]), s * legs - k)}
-        return poses
-
     def touch() -> None:
         # a pad that cannot touch the sheet here (it came in inside a tall loop) does not come down
         state["touching"] = state["pressing"] and hand.pad_touches("ee_a", True)
@@ -281,15 +263,35 @@ def crease_segments(c: dict, grasp: np.ndarray, fold_x: float, half: float, pad_
         if state["pressing"]:
             hand.take_hold("ee_a")
 
+    def pressed() -> np.ndarray:
+        """Where the pad presses: where it felt the sheet, or, if it could not touch it, where it waited."""
+        if not state["touching"]:
+            return above
+        return stop.at.pos if stop.at is not None else floor
+
+    def path(*points: Callable[[], np.ndarray]):
+        """The holding gripper along ``points`` (each read when the pose is asked for); still without a press."""
+        def poses(s: float) -> dict[str, Pose]:
+            if not state["pressing"]:
+                return dict(folded)
+            legs = len(points) - 1
+            k = min(int(s * legs), legs - 1)
+            return {**folded, "ee_a": lerp(Pose(points[k]()), Pose(points[k + 1]()), s * legs - k)}
+        return poses
+
+    def coming_down(s: float) -> dict[str, Pose]:
+        # once it felt the sheet it stays there
+        return {**folded, "ee_a": stop.at} if stop.at is not None else path(at(above), pressed)(s)
+
+    at = lambda p: (lambda: p)  # noqa: E731
     return [
-        Segment("crease", 2 * t, path([grasp, up, above]), on_start=start),
-        Segment("crease", float(above[2] - floor[2]) / c["speed"], path([above, floor]), on_start=touch,
-                stop=stop),
-        Segment("crease", float(c["press"]), path([floor, floor])),
-        Segment("crease", t, path([floor, above])),
-        Segment("crease", 2 * t, path([above, up, grasp]), on_start=untouch),
+        Segment("crease", 2 * t, path(at(grasp), at(up), at(above)), on_start=start),
+        Segment("crease", float(above[2] - floor[2]) / c["speed"], coming_down, on_start=touch, stop=stop),
+        Segment("crease", float(c["press"]), path(pressed, pressed)),
+        Segment("crease", t, path(pressed, at(above))),
+        Segment("crease", 2 * t, path(at(above), at(up), at(grasp)), on_start=untouch),
         # the arm settles on the edge before the gripper closes: closed early, it would hold the edge where the
         # arm still was (millimetres up) and press it into the table as the arm came to rest
-        Segment("crease", t, path([grasp, grasp])),
-        Segment("crease", 0.05, path([grasp, grasp]), on_start=regrasp),
+        Segment("crease", t, path(at(grasp), at(grasp))),
+        Segment("crease", 0.05, path(at(grasp), at(grasp)), on_start=regrasp),
     ]

@@ -60,7 +60,6 @@ class Station:
             cfg = {**cfg, "simulation": {**cfg["simulation"], "timestep": dt}}
         self.spec, self.target, self.action, self.cfg, self.label = spec, target, action, cfg, label
         self.frames = max(0, int(frames))        # frames to record over the probe (0: none)
-        self._stopped: Pose | None = None       # where a force-limited motion stopped, once it has
         self._held: dict[str, list[int]] = {}            # gripper -> the grasp constraints it had when it let go
         self.object_states: dict[str, np.ndarray] = {}   # phase -> object body positions (see _keep_state)
         sim = cfg["simulation"]
@@ -141,7 +140,7 @@ class Station:
 
     def plan(self) -> Plan:
         return motion_plan(self.action, self.cfg, self.homes, self.grasp_points, self.target,
-                           stopped=lambda: self._stopped, close_grippers=self._grasp, open_grippers=self._release,
+                           close_grippers=self._grasp, open_grippers=self._release,
                            # a flex sheet's contact with the pad is too soft to press a crease into at its
                            # resolution (the pad sinks through a paper's loop at under 1 N): it is folded unpressed
                            hand=None if self.flex else Hand(self._release, self._take_hold, self._pad_touches,
@@ -348,13 +347,9 @@ class Station:
                 mujoco.mj_step(m, d)
                 t += dt
                 step += 1
-                if (plan.force_limit is not None and seg.phase == "deform" and self._stopped is None
-                        and np.linalg.norm(d.actuator_force[self._act[plan.acting][:3]]) > plan.force_limit):
-                    # the arm feels the limit: it stops where it is commanded now instead of pressing on
-                    p = poses[plan.acting]
-                    self._stopped = Pose(p.pos.copy(), p.yaw, p.pitch)
                 if (seg.stop is not None and seg.stop.at is None
                         and np.linalg.norm(d.actuator_force[self._act[seg.stop.ee][:3]]) > seg.stop.limit):
+                    # the arm feels the limit: it stops where it is commanded now instead of pressing on
                     p = poses[seg.stop.ee]
                     seg.stop.at = Pose(p.pos.copy(), p.yaw, p.pitch)
                 if step % 10 == 0:

@@ -86,9 +86,8 @@ actions:
   final_settle: 0.7
   bend:   {angle: 170.0, recover_fraction: 0.5}   # total turning of the rod, and how much of it recover undoes before letting go
   # recover unfolds back past upright (90), then lets go; before that the holding gripper presses the crease
-  # (motion.crease_segments): it rises `lift` m, comes down with its pad `offset` m short of the fold line until
-  # it feels `force` N (the last centimetre at `speed` m/s), holds `press` s and takes its edge again; `move` s
-  # per leg of the rest of the way
+  # (motion.crease_segments): it rises `lift` m, comes down at `speed` m/s with its pad `offset` m short of the
+  # fold line until it feels `force` N, holds `press` s and takes its edge again; `move` s per leg of the rest
   fold:   {angle: 172.0, recover_to: 70.0, clearance: 0.004,
            crease: {lift: 0.05, offset: 0.02, force: 6.0, speed: 0.05, move: 0.15, press: 0.2}}
   # A push is force-limited: the pad goes no deeper once the arm feels force_limit (N), below the moving
