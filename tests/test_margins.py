@@ -61,6 +61,7 @@ def test_the_rods_own_width_is_taken_out_of_the_bend_measure():
 class _Record:
     def __init__(self, strength: float) -> None:
         self.strength = strength
+        self.action = ProbeAction.BEND          # the flap check (tests/test_flap_check.py) is for folds only
 
 
 class MarginProber(Prober):

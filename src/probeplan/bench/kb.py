@@ -103,9 +103,9 @@ class _CountingLab:
     def capture_background(self):
         return self.lab.capture_background()
 
-    def probe(self, target, action):
+    def probe(self, target, action, **kw):
         self.probes += 1
-        return self.lab.probe(target, action)
+        return self.lab.probe(target, action, **kw)
 
 
 def _truth_of(spec, ref: str, sequence: Sequence) -> Property | None:

@@ -141,12 +141,13 @@ class ProbingBenchmark(Benchmark):
             "decided": decided.value if decided else None,
             "correct": None if truth is None else decided == truth, "failed": False, "stage": "", "error": "",
             "margin": evidence.get("margin"), "reprobed": "reprobe" in evidence,
+            "flap_checked": "flap_check" in evidence,
             "probe_wall_s": round(probe.wall_s, 3), "evidence": evidence,
         }
 
     def csv_fields(self, records: list[dict]) -> list[str]:
         return ["object", "spec", "spec_file", "name", "action", "truth", "decided", "correct", "failed", "stage",
-                "error", "margin", "reprobed", "scene_seed", "probe_wall_s"]
+                "error", "margin", "reprobed", "flap_checked", "scene_seed", "probe_wall_s"]
 
     # ---- aggregation -----------------------------------------------------------------------------
     @staticmethod

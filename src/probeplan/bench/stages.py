@@ -297,7 +297,9 @@ def decide_property(trial: Trial, probe: ProbeOutcome, lab=None) -> tuple[Any, d
 
         again = None
         if lab is not None:
-            def again(strength: float):
+            def again(strength: float = 1.0, flap: float | None = None):
+                if flap is not None:
+                    return lab.probe(probe.target, probe.record.action, flap=flap)
                 return lab.probe(probe.target, probe.record.action, strength=strength)
         kept = decide_with_reprobe(probers.create("measured"), probe.record, probe.name, again)
         probe.wall_s += sum(r.wall_time_s for r in kept.records[1:])

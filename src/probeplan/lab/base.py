@@ -192,6 +192,7 @@ class ProbeRecord:
     table_height: float
     frames: list[ProbeFrame] = field(default_factory=list)
     strength: float = 1.0                     # how firm the probe was, relative to the standard one (Lab.probe)
+    flap: float | None = None                 # a fold of only this much of the sheet from its edge, m (Lab.probe)
     #: phase → view → where the robot itself is in that capture (bool, the image's size): its own model, posed
     #: by its joint readings and projected into the calibrated camera, as robots filter themselves out of what
     #: they see. Optional: without it the prober finds the robot by its paint, so an object of that colour
@@ -307,7 +308,8 @@ class Lab(abc.ABC):
         """The same cameras looking at the empty table (taken once, as a real robot would)."""
 
     @abc.abstractmethod
-    def probe(self, target: ProbeTarget, action: ProbeAction, strength: float = 1.0) -> ProbeRecord:
+    def probe(self, target: ProbeTarget, action: ProbeAction, strength: float = 1.0,
+              flap: float | None = None) -> ProbeRecord:
         """Carry out ``action`` then recover on the object at ``target``, capturing before, during and after.
 
         Each call is a new attempt (a simulator draws it afresh); a probe that failed this time raises
@@ -315,6 +317,12 @@ class Lab(abc.ABC):
         standard one (the reasoner's second probe of an object it could not decide clearly): the acting
         arm may exert ``strength`` times its usual force and a push goes ``strength`` times as deep. A lab
         that cannot vary its probe may ignore it; the record says which strength was used.
+
+        ``flap`` (metres, fold only) asks for a fold of just the last ``flap`` of the sheet, measured from
+        the edge the moving gripper takes, instead of folding it in half: the reasoner's flap check of a
+        sheet too limp to hold a whole half up (:mod:`probeplan.reasoner.probing.reprobe`). The fold line
+        may lie a little off the length asked for (the simulator folds on the hinge nearest it); the record
+        says what was folded. A lab that cannot fold a flap raises :class:`ProbeRefused` for it.
         """
 
     @classmethod

@@ -91,6 +91,7 @@ class GraspLayout:
     grasp_points: dict[str, np.ndarray]
     homes: dict[str, np.ndarray]
     roles: dict[str, str]                         # end effector → "holding" or "moving"
+    flap: float | None = None                     # a fold of only a flap: its length from the edge, m
 
 
 def grasp_layout(action: ProbeAction, target: ProbeTarget, cfg: dict, table_h: float) -> GraspLayout:
@@ -105,6 +106,7 @@ def grasp_layout(action: ProbeAction, target: ProbeTarget, cfg: dict, table_h: f
     off = np.array(ee_cfg["home_offset"], float)
     spread = ee_cfg["park_spread"]
     grasp_points: dict[str, np.ndarray] = {}
+    flap: float | None = None
     # ee_a pushes, or holds one end while ee_b moves the other
     roles = ({"ee_a": "moving", "ee_b": "moving"} if action is ProbeAction.PUSH
              else {"ee_a": "holding", "ee_b": "moving"})
@@ -115,9 +117,28 @@ def grasp_layout(action: ProbeAction, target: ProbeTarget, cfg: dict, table_h: f
     else:
         grasp_points["ee_a"] = np.array([-length / 2 + inset, 0.0, top])
         grasp_points["ee_b"] = np.array([length / 2 - inset, 0.0, top])
+        if action is ProbeAction.FOLD and act["fold"].get("flap"):
+            flap = flap_on_a_hinge(float(act["fold"]["flap"]), length, int(cfg["simulation"]["sheet_strips"]))
+            # the moving gripper takes the edge of the flap; the holding one holds as far inside the fold line,
+            # so the fold (below) turns the flap over about that line
+            i = float(act["fold"]["flap_inset"])
+            grasp_points["ee_b"] = np.array([length / 2 - i, 0.0, top])
+            grasp_points["ee_a"] = np.array([length / 2 - 2 * flap + i, 0.0, top])
         homes = {ee: p + off + np.array([spread * (-1 if ee == "ee_a" else 1), 0, 0])
                  for ee, p in grasp_points.items()}
-    return GraspLayout(grasp_points, homes, roles)
+    return GraspLayout(grasp_points, homes, roles, flap)
+
+
+def flap_on_a_hinge(flap: float, length: float, strips: int) -> float:
+    """The flap length nearest ``flap`` whose fold line falls on one of the sheet's hinges (at least two strips).
+
+    A chain sheet bends only at the hinges between its ``strips`` strips. Folded between two of them, the
+    crease spreads over both, neither turns past its yield, and a plastic sheet keeps little of it: a 16 µm
+    foil's 5 cm flap stood up or fell depending only on where the sheet's hinges happened to lie. The half fold
+    needs no such care: with an even number of strips a hinge lies in the middle.
+    """
+    strip = length / strips
+    return max(2, round(flap / strip)) * strip
 
 
 def motion_plan(action: ProbeAction, cfg: dict, parked: dict[str, np.ndarray], grasp_points: dict[str, np.ndarray],

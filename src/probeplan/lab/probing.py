@@ -17,14 +17,14 @@ import math
 import time
 
 from ..model import ProbeAction
-from .base import ProbeRecord, ProbeTarget
+from .base import ProbeRecord, ProbeRefused, ProbeTarget
 from .motion import Plan, Pose, Segment
 from .sensing import summarize
 from .spec import ObjectSpec
 from .station import BUILD_OVERLAP, FRAME_SCALE, FRAME_VIEWS, Station
 
 __all__ = ["BUILD_OVERLAP", "FRAME_SCALE", "FRAME_VIEWS", "MAX_PUSH_DEPTH_FRACTION", "MAX_STRENGTH", "Plan", "Pose",
-           "Segment", "Station", "firmer", "run_probe", "summarize"]
+           "Segment", "Station", "firmer", "folding_a_flap", "run_probe", "summarize"]
 
 
 #: The firmest probe a lab is asked for: the arm's force and a push's depth at most this many times the standard.
@@ -57,12 +57,38 @@ def firmer(cfg: dict, strength: float) -> dict:
     return out
 
 
+def folding_a_flap(cfg: dict, action: ProbeAction, target: ProbeTarget, flap: float | None) -> dict:
+    """The world configuration of a fold of only the last ``flap`` metres of the sheet (``None``: in half).
+
+    Refused (:class:`ProbeRefused`) for any action but a fold, and for a flap that is not shorter than half
+    the perceived sheet or leaves the grippers less than ``actions.fold.flap_inset`` of it to hold.
+    """
+    import copy
+
+    if flap is None:
+        return cfg
+    inset = float(cfg["actions"]["fold"]["flap_inset"])
+    if action is not ProbeAction.FOLD:
+        raise ProbeRefused(f"{target.label or 'object'}: only a fold can fold a flap, not a {action.value}")
+    if not (isinstance(flap, (int, float)) and math.isfinite(flap) and 2 * inset < flap < target.long_side / 2):
+        raise ProbeRefused(f"{target.label or 'object'}: a flap of {flap!r} m cannot be folded on a sheet of "
+                           f"{target.long_side:.3f} m (between {2 * inset:g} m and half the sheet)")
+    out = copy.deepcopy(cfg)
+    out["actions"]["fold"]["flap"] = float(flap)
+    return out
+
+
 def run_probe(spec: ObjectSpec, target: ProbeTarget, action: ProbeAction, cfg: dict, seed: int, label: str,
-              frames: int = 0, strength: float = 1.0) -> ProbeRecord:
-    """Probe ``spec`` at the station; ``frames`` > 0 also records that many frames of the probe."""
+              frames: int = 0, strength: float = 1.0, flap: float | None = None) -> ProbeRecord:
+    """Probe ``spec`` at the station; ``frames`` > 0 also records that many frames of the probe.
+
+    ``strength`` makes it firmer (:func:`firmer`), ``flap`` folds only a flap (:func:`folding_a_flap`).
+    """
     t0 = time.perf_counter()
-    station = Station(spec, target, action, firmer(cfg, strength), seed, label, frames=frames)
+    world = folding_a_flap(firmer(cfg, strength), action, target, flap)
+    station = Station(spec, target, action, world, seed, label, frames=frames)
     record = station.run()
     record.wall_time_s = time.perf_counter() - t0
     record.strength = float(strength)
+    record.flap = station.layout_flap
     return record

@@ -131,14 +131,15 @@ class MujocoLab(Lab):
             raise ProbeplanError(f"no object at ({p[0]:.3f}, {p[1]:.3f}) on the table to probe")
         return best
 
-    def probe(self, target: ProbeTarget, action: ProbeAction, strength: float = 1.0) -> ProbeRecord:
+    def probe(self, target: ProbeTarget, action: ProbeAction, strength: float = 1.0,
+              flap: float | None = None) -> ProbeRecord:
         from .probing import run_probe
 
         index = self.object_at(target.position)
         self._probes += 1
         return run_probe(self.specs[index], target, ProbeAction(action), self.cfg,
                          seed=self.seed * 1000 + self._probes, label=target.label or self.specs[index].name,
-                         frames=self.frames_per_probe, strength=strength)
+                         frames=self.frames_per_probe, strength=strength, flap=flap)
 
     def physics_warnings(self) -> list[str]:
         from . import physics_log
@@ -187,15 +188,16 @@ class MujocoLab(Lab):
 
 
 def probe_spec(spec: ObjectSpec, action: ProbeAction, seed: int = 0, world: dict | None = None, label: str = "",
-               frames: int = 0, strength: float = 1.0) -> ProbeRecord:
+               frames: int = 0, strength: float = 1.0, flap: float | None = None) -> ProbeRecord:
     """Probe one object on its own at the station, with a target measured from its spec (the ``probe`` command);
-    ``frames`` > 0 records that many frames of the probe, ``strength`` asks for a firmer probe (Lab.probe)."""
+    ``frames`` > 0 records that many frames of the probe, ``strength`` asks for a firmer probe and ``flap`` for
+    a fold of only a flap (Lab.probe)."""
     from .probing import run_probe
 
     ex, ey, ez = spec.geometry.extents()
     target = ProbeTarget((0.0, 0.0), (ex, ey), ez, spec.dimension, label or spec.name)
     return run_probe(spec, target, ProbeAction(action), world if world is not None else world_config(),
-                     seed=seed, label=label or spec.name, frames=frames, strength=strength)
+                     seed=seed, label=label or spec.name, frames=frames, strength=strength, flap=flap)
 
 
 def scene_from_file(path: Path | str) -> LabScene:

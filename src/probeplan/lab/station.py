@@ -111,6 +111,7 @@ class Station:
         """Grasp points and parking poses from the *perceived* size; which body is under the fingers from the world."""
         layout = grasp_layout(self.action, self.target, self.cfg, self.table_h)
         self.grasp_points, self.homes, self.roles = layout.grasp_points, layout.homes, layout.roles
+        self.layout_flap = layout.flap
         self._find_grasp_bodies()
 
     def _find_grasp_bodies(self) -> None:

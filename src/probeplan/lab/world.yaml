@@ -88,7 +88,9 @@ actions:
   # recover unfolds back past upright (90), then lets go; before that the holding gripper presses the crease
   # (motion.crease_segments): it rises `lift` m, comes down at `speed` m/s with its pad `offset` m short of the
   # fold line until it feels `force` N, holds `press` s and takes its edge again; `move` s per leg of the rest
-  fold:   {angle: 172.0, recover_to: 70.0, clearance: 0.004,
+  # flap_inset: how far in from the edge the moving gripper takes a flap (Lab.probe's flap; the half fold
+  # takes it grasp_inset of the length in), m
+  fold:   {angle: 172.0, recover_to: 70.0, clearance: 0.004, flap_inset: 0.015,
            crease: {lift: 0.05, offset: 0.02, force: 6.0, speed: 0.05, move: 0.15, press: 0.2}}
   # A push is force-limited: the pad goes no deeper once the arm feels force_limit (N), below the moving
   # arm's 25 N so that a stiff object stops it before the servo saturates; soft objects press at 19 N or less.

@@ -519,11 +519,15 @@ class PropertyReasoner:
         again_s = [0.0]
         self._other_records = []
 
-        def probe_again(strength: float) -> ProbeRecord:
-            """The re-probe rule's second, firmer probe of the same object (its time counts as probing)."""
-            self.progress(f"probing {name} again, {strength}× firmer (the decision was close)", i, n)
+        def probe_again(strength: float = 1.0, flap: float | None = None) -> ProbeRecord:
+            """The re-probe rule's second, firmer probe, or the flap check's fold (its time counts as probing)."""
+            self.progress(f"probing {name} again, folding a {flap:g} m flap (a half may fall however it creased)"
+                          if flap is not None else
+                          f"probing {name} again, {strength}× firmer (the decision was close)", i, n)
             t0 = time.perf_counter()
             try:
+                if flap is not None:
+                    return lab.probe(target, action, flap=flap)
                 return lab.probe(target, action, strength=strength)
             finally:
                 spent = time.perf_counter() - t0
