@@ -136,3 +136,30 @@ def test_kitchen_foil_is_decided_plastic_by_the_flap_check():
     check = kept.decision.evidence["flap_check"]
     assert check["probes"][0]["property"] == "is_foldable"                          # the half fell
     assert kept.decision.property is Property.PLASTIC and kept.record.flap == pytest.approx(3 * 0.25 / 14, abs=0.004)
+
+
+def test_a_run_learns_the_foil_plastic_and_keeps_both_folds_and_their_images(tmp_path):
+    import os
+
+    from probeplan.knowledge import KnowledgeBase
+    from probeplan.lab import labs
+    from probeplan.lab.base import LabScene
+    from probeplan.reasoner.namers import namers
+    from probeplan.reasoner.reasoner import PropertyReasoner
+    from probeplan.report.content import _evidence_blocks
+
+    with labs.create("mujoco") as lab:
+        lab.setup(LabScene([str(FOIL)], name="foil"), seed=5)
+        with KnowledgeBase(tmp_path / "kb.sqlite") as kb:
+            result = PropertyReasoner(kb, namers.create("offline"), MeasuredProber(), tmp_path / "out").run(lab)
+            (obj,) = result.objects
+            stored = kb.get(obj.name)
+    assert obj.properties == {Property.PLASTIC} and stored.properties == {Property.PLASTIC}
+    check = stored.evidence["prober"]["flap_check"]
+    assert [p["property"] for p in check["probes"]] == ["is_foldable", "is_plastic"] and check["chosen"] == 1
+    sides = [p["images"]["after"]["side"] for p in check["probes"]]
+    assert sides[0] != sides[1] and all(os.path.isfile(s) for s in sides)
+    # the kept flap's images are the object's own; the half fold's sit beside them
+    assert os.path.basename(os.path.dirname(sides[0])) == "strength_1" and "strength_" not in sides[1]
+    text = repr(_evidence_blocks(stored.evidence))
+    assert "m flap" in text and "in half" in text and "not kept" in text

@@ -61,7 +61,7 @@ from ..model import (
 from .namers import Namer, NamedObject
 from .perception import DetectedObject, Perception, perceive
 from .probing import ProbeDecision, Prober
-from .probing.reprobe import decide_with_reprobe
+from .probing.reprobe import decide_with_reprobe, probe_tag
 
 #: Where an object's properties came from in this run.
 SOURCE_KB = Source.KB
@@ -241,6 +241,7 @@ class PropertyReasoner:
         # first, the run is warned (e.g. a language model's reading of the images against the measurement).
         self._cross_check = cross_check
         self._other_records: list[ProbeRecord] = []     # the re-probe rule's probes not kept, of the last object
+        self._kept_record: ProbeRecord | None = None    # and the one kept
         self._writer: EvidenceWriter | None = None       # writes the probes' files during run()
 
     @property
@@ -431,15 +432,20 @@ class PropertyReasoner:
         if files is not None:
             evidence.update(images=files.to_dict()["images"], sensing=str(files.sensing),
                             sensing_summary=files.sensing_summary, media=files.to_dict()["media"])
-        reprobe = decision.evidence.get("reprobe") if isinstance(decision.evidence, dict) else None
-        if reprobe and files is not None:
+        rules = [decision.evidence.get(k) for k in ("reprobe", "flap_check")] if isinstance(decision.evidence, dict) else []
+        if files is not None and self._kept_record is not None:
             # each probe's images next to its summary: the kept one's are the object's own, above
-            other = {r.strength: f for r, f in zip(self._other_records, others or [])}
-            for k, p in enumerate(reprobe["probes"]):
-                if k == reprobe["chosen"]:
-                    p["images"] = files.to_dict()["images"]
-                elif "error" not in p and p.get("strength") in other:
-                    p["images"] = other[p["strength"]].to_dict()["images"]
+            other = {probe_tag(r.strength, r.flap): f for r, f in zip(self._other_records, others or [])}
+            own = probe_tag(self._kept_record.strength, self._kept_record.flap)
+            for rule in rules:
+                for p in (rule or {}).get("probes", []):
+                    if "error" in p:
+                        continue
+                    tag = probe_tag(p.get("strength", 1.0), p.get("flap_m"))
+                    if tag == own:
+                        p["images"] = files.to_dict()["images"]
+                    elif tag in other:
+                        p["images"] = other[tag].to_dict()["images"]
         return evidence
 
     def _probe_and_learn(self, lab: Lab, obj: NamedObject, i: int, n: int, reasoning: Reasoning,
@@ -458,7 +464,7 @@ class PropertyReasoner:
         t = time.perf_counter()
         files = self._save(record, "probes", obj.name)
         others = [f for r in self._other_records
-                  if (f := self._save(r, "probes", obj.name, f"strength_{r.strength:g}")) is not None]
+                  if (f := self._save(r, "probes", obj.name, probe_tag(r.strength, r.flap))) is not None]
         timings["save"] += time.perf_counter() - t
         evidence = self._evidence(decision, action, failed, files, others)
         measured = fingerprint(decision.property.value, decision.method or self.prober.name, action.value,
@@ -517,7 +523,7 @@ class PropertyReasoner:
         failed: list[dict] = []
         attempts = self.retries + 1
         again_s = [0.0]
-        self._other_records = []
+        self._other_records, self._kept_record = [], None
 
         def probe_again(strength: float = 1.0, flap: float | None = None) -> ProbeRecord:
             """The re-probe rule's second, firmer probe, or the flap check's fold (its time counts as probing)."""
@@ -559,5 +565,6 @@ class PropertyReasoner:
                 failed.append({"attempt": attempt, "stage": stage, "error": str(e), "refused": True})
                 break
             self._other_records = [r for k, r in enumerate(kept.records) if k != kept.chosen]
+            self._kept_record = kept.record
             return kept.record, kept.decision, failed
         return None, None, failed

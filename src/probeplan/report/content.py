@@ -292,6 +292,7 @@ def _evidence_blocks(ev: dict) -> list[Block]:
     path = _decision_path(prober.pop("branch", None) or [])
     measurements = prober.pop("measurements", None)
     reprobe = prober.pop("reprobe", None)
+    flap_check = prober.pop("flap_check", None)
     blocks: list[Block] = []
     if isinstance(reprobe, dict) and reprobe.get("probes"):
         kept = reprobe.get("chosen", 0)
@@ -305,6 +306,21 @@ def _evidence_blocks(ev: dict) -> list[Block]:
             if k != kept and q.get("images"):
                 blocks.append(Details(f"probe {k + 1} (strength {_fmt(q.get('strength'))}), not kept",
                                       [_probe_figures(q["images"], "side")]))
+    if isinstance(flap_check, dict) and flap_check.get("probes"):
+        kept = flap_check.get("chosen", 0)
+        blocks += [Para(f"Folded in half, the sheet read foldable; {flap_check.get('why', '')}. A flap that stays up "
+                        "shows a crease the sheet kept, and decides plastic if it does so clearly."),
+                   Table(["probe", "fold", "decided", "margin", "path", ""],
+                         [[str(k + 1), f"a {_fmt(q['flap_m'])} m flap" if q.get("flap_m") else "in half",
+                           q.get("property", "failed"), _fmt(q.get("margin")), q.get("summary") or q.get("error", ""),
+                           "kept" if k == kept else ""]
+                          for k, q in enumerate(flap_check["probes"])])]
+        for k, q in enumerate(flap_check["probes"]):
+            if k != kept and q.get("images"):
+                blocks.append(Details(f"probe {k + 1} ({'the flap' if q.get('flap_m') else 'in half'}), not kept",
+                                      [_probe_figures(q["images"], "side")]))
+    elif isinstance(flap_check, dict) and flap_check.get("probe"):
+        blocks.append(Para(f"The flap check could not fold a flap: {flap_check['probe'].get('error', '')}"))
     if path is not None:
         blocks += [Para("The decision tree's path through this probe:"), path]
     if summary_text and path is None:

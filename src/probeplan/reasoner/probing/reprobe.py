@@ -72,6 +72,11 @@ def _summary(record: ProbeRecord, decision: ProbeDecision | None, error: str = "
     return out
 
 
+def probe_tag(strength: float, flap: float | None) -> str:
+    """A name for one probe of an object among its others (its images' folder): ``strength_1.5``, ``flap_0.054``."""
+    return f"flap_{flap:.3f}" if flap is not None else f"strength_{strength:g}"
+
+
 def needs_reprobe(decision: ProbeDecision, bound: float = REPROBE_MARGIN) -> bool:
     """Whether the rule asks for a second probe: the decision has a margin, and it is below ``bound``."""
     return decision.margin is not None and decision.margin < bound
