@@ -163,3 +163,15 @@ def test_a_run_learns_the_foil_plastic_and_keeps_both_folds_and_their_images(tmp
     assert os.path.basename(os.path.dirname(sides[0])) == "strength_1" and "strength_" not in sides[1]
     text = repr(_evidence_blocks(stored.evidence))
     assert "m flap" in text and "in half" in text and "not kept" in text
+
+
+def test_the_probe_command_folds_a_flap_and_refuses_one_for_a_push(cli, tmp_path):
+    import json
+
+    code, out, _ = cli("probe", "--spec", str(FOIL), "--flap", "0.05", "--frames", "0", "--decide", "--json",
+                       "-o", str(tmp_path / "foil"))
+    result = json.loads(out)
+    assert code == 0 and result["flap_m"] == pytest.approx(3 * 0.25 / 14, abs=0.004)
+    assert result["decision"]["property"] == "is_plastic"
+    code, out, err = cli("probe", "--object", "paper_05", "--flap", "0.05", "-o", str(tmp_path / "foam"))
+    assert code != 0 and "only a fold can fold a flap" in err and len(err.strip().splitlines()) == 1

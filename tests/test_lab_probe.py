@@ -212,13 +212,14 @@ def test_probe_through_the_lab_interface_acts_on_what_is_at_the_target():
         with pytest.raises(ProbeplanError, match="no object at"):
             lab.probe(ProbeTarget((0.9, 0.9), (0.05, 0.05), 0.05, Dimension.D3), ProbeAction.PUSH)
     fields = set(vars(rec))
-    # strength is how firm the robot was told to probe: its own command, not something about the object; the
-    # robot masks are where its own model is in each capture, drawn from its own pose
+    # strength is how firm the robot was told to probe and flap how much of a sheet it folded: its own commands,
+    # not something about the object; the robot masks are where its own model is in each capture, drawn from its
+    # own pose
     assert fields == {"action", "target", "images", "background", "cameras", "sensing", "sim_time_s",
-                      "wall_time_s", "table_height", "frames", "strength", "robot_masks"}
+                      "wall_time_s", "table_height", "frames", "strength", "flap", "robot_masks"}
     assert {ph: set(v) for ph, v in rec.robot_masks.items()} == {ph: set(rec.images[ph]) for ph in rec.images}
     assert rec.frames == []                  # camera frames, and only when a recording is asked for
-    assert rec.strength == 1.0
+    assert rec.strength == 1.0 and rec.flap is None
     assert set(rec.sensing.extra) <= {"cmd_x", "cmd_y", "cmd_z", "torque", "other_force", "other_x", "other_y",
                                       "other_z", "grippers_closed",
                                       "commanded_travel"}  # the robot's own signals, no material numbers

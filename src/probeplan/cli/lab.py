@@ -143,6 +143,9 @@ def probe_cmd(
                                      "it with its evidence."),
     frames: int = typer.Option(PROBE_FRAMES, "--frames", metavar="N", min=0,
                                help="Frames recorded for the animations (0: no animation)."),
+    flap: Optional[float] = typer.Option(None, "--flap", metavar="M",
+                                         help="Fold only the last M metres of the sheet instead of folding it in "
+                                              "half (the flap check's fold; fold only)."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
     force: ForceOption = False,
 ) -> None:
@@ -163,9 +166,10 @@ def probe_cmd(
                              f"({ProbeAction.for_dimension(spec.dimension).value} for a {spec.dimension.value} "
                              f"object), not from {act.value}")
     with OutputFolder(out, command="probe", force=force):
-        record = probe_spec(spec, act, seed=seed, label=obj or spec.name, frames=frames)
+        record = probe_spec(spec, act, seed=seed, label=obj or spec.name, frames=frames, flap=flap)
         result = save_probe(record, out, obj or spec.name, spec.name)
         result["simulated_as"] = simulated_model(spec)      # the material model the lab used: chain or flex
+        result["flap_m"] = record.flap                      # how much of the sheet a flap fold folded (else null)
         if decide:
             result["decision"] = decide_probe(record, spec.dimension)
         result["physics_warnings"] = physics_log.take()
