@@ -88,15 +88,19 @@ def test_only_a_long_sheet_decided_foldable_by_a_fold_is_checked():
             record.target.long_side, record.action, half)
 
 
-@pytest.mark.parametrize("error", [ProbeFailed("unstable"), ProbeRefused("this robot folds no flaps")])
+@pytest.mark.parametrize("error", [ProbeFailed("unstable"), ProbeRefused("this robot folds no flaps"), None])
 def test_a_flap_probe_that_fails_or_is_refused_leaves_the_decision_with_the_error(error):
     def again(strength: float = 1.0, flap: float | None = None):
+        if error is None:
+            return _Record(0.25)            # a lab that ignores the request and folds the sheet in half again
         raise error
 
+    # the scripted prober would call a record without a flap length foldable; one with plastic
     kept = decide_with_reprobe(FlapProber((Property.FOLDABLE, 0.9), (Property.PLASTIC, 2.0)), _Record(0.25),
                                "gray_2D_rectangle", again)
     assert kept.decision.property is Property.FOLDABLE
-    assert kept.decision.evidence["flap_check"]["probe"] == {"error": str(error)}
+    message = str(error) if error is not None else "the lab folded no flap (its record has no flap length)"
+    assert kept.decision.evidence["flap_check"]["probe"] == {"error": message}
 
 
 def test_the_lab_folds_a_flap_on_a_hinge_and_refuses_one_it_cannot_fold():

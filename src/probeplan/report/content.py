@@ -283,6 +283,22 @@ def _decision_path(branch: list) -> Table | None:
     return Table([label for _, label in cols], [[_fmt(b.get(k)) for k, _ in cols] for b in branch])
 
 
+def _second_look(rule: dict, why: str, column: str, probe_words) -> list[Block]:
+    """A rule that probed an object again (the re-probe rule, the flap check): why, each probe's decision with
+    ``column`` filled by ``probe_words``, and the images of the probes it did not keep."""
+    kept = rule.get("chosen", 0)
+    probes = rule["probes"]
+    blocks: list[Block] = [
+        Para(why),
+        Table(["probe", column, "decided", "margin", "path", ""],
+              [[str(k + 1), probe_words(q), q.get("property", "failed"), _fmt(q.get("margin")),
+                q.get("summary") or q.get("error", ""), "kept" if k == kept else ""] for k, q in enumerate(probes)])]
+    for k, q in enumerate(probes):
+        if k != kept and q.get("images"):
+            blocks.append(Details(f"probe {k + 1} ({probe_words(q)}), not kept", [_probe_figures(q["images"], "side")]))
+    return blocks
+
+
 def _evidence_blocks(ev: dict) -> list[Block]:
     prober = dict(ev.get("prober") or {})
     reasoning = prober.pop("reasoning", None)
@@ -295,30 +311,15 @@ def _evidence_blocks(ev: dict) -> list[Block]:
     flap_check = prober.pop("flap_check", None)
     blocks: list[Block] = []
     if isinstance(reprobe, dict) and reprobe.get("probes"):
-        kept = reprobe.get("chosen", 0)
-        blocks += [Para(f"The first probe's decision was close to a threshold ({reprobe.get('why', '')}), so the "
-                        "robot probed the object again with a larger deformation; the clearer of the two decided."),
-                   Table(["probe", "strength", "decided", "margin", "path", ""],
-                         [[str(k + 1), _fmt(q.get("strength")), q.get("property", "failed"), _fmt(q.get("margin")),
-                           q.get("summary") or q.get("error", ""), "kept" if k == kept else ""]
-                          for k, q in enumerate(reprobe["probes"])])]
-        for k, q in enumerate(reprobe["probes"]):
-            if k != kept and q.get("images"):
-                blocks.append(Details(f"probe {k + 1} (strength {_fmt(q.get('strength'))}), not kept",
-                                      [_probe_figures(q["images"], "side")]))
+        blocks += _second_look(
+            reprobe, f"The first probe's decision was close to a threshold ({reprobe.get('why', '')}), so the robot "
+                     "probed the object again with a larger deformation; the clearer of the two decided.",
+            "strength", lambda q: f"strength {_fmt(q.get('strength'))}")
     if isinstance(flap_check, dict) and flap_check.get("probes"):
-        kept = flap_check.get("chosen", 0)
-        blocks += [Para(f"Folded in half, the sheet read foldable; {flap_check.get('why', '')}. A flap that stays up "
-                        "shows a crease the sheet kept, and decides plastic if it does so clearly."),
-                   Table(["probe", "fold", "decided", "margin", "path", ""],
-                         [[str(k + 1), f"a {_fmt(q['flap_m'])} m flap" if q.get("flap_m") else "in half",
-                           q.get("property", "failed"), _fmt(q.get("margin")), q.get("summary") or q.get("error", ""),
-                           "kept" if k == kept else ""]
-                          for k, q in enumerate(flap_check["probes"])])]
-        for k, q in enumerate(flap_check["probes"]):
-            if k != kept and q.get("images"):
-                blocks.append(Details(f"probe {k + 1} ({'the flap' if q.get('flap_m') else 'in half'}), not kept",
-                                      [_probe_figures(q["images"], "side")]))
+        blocks += _second_look(
+            flap_check, f"{str(flap_check.get('why', '')).capitalize()}. A flap that stays up shows a crease the sheet "
+                        "kept, and decides plastic if it does so clearly.",
+            "fold", lambda q: f"a {_fmt(q['flap_m'])} m flap" if q.get("flap_m") else "in half")
     elif isinstance(flap_check, dict) and flap_check.get("probe"):
         blocks.append(Para(f"The flap check could not fold a flap: {flap_check['probe'].get('error', '')}"))
     if path is not None:

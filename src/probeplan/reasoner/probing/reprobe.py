@@ -127,7 +127,8 @@ def check_with_a_flap(prober: Prober, kept: Reprobed, name: str, probe_again: Pr
                       bound: float = REPROBE_MARGIN, flap: float = FLAP) -> Reprobed:
     """The flap check (module docstring) of what the re-probe rule kept; ``kept`` itself when it does not apply.
 
-    A flap probe the lab refuses or that fails leaves the decision standing, with the error recorded.
+    A flap probe the lab refuses, that fails, or whose record says no flap was folded leaves the decision
+    standing, with the error recorded.
     """
     decision = kept.decision
     if probe_again is None or not needs_flap_check(decision, kept.record):
@@ -137,6 +138,8 @@ def check_with_a_flap(prober: Prober, kept: Reprobed, name: str, probe_again: Pr
                    f"been too limp to stand up, so a {flap:g} m flap was folded too"}
     try:
         again = probe_again(flap=flap)
+        if getattr(again, "flap", None) is None:    # a lab that ignored the request folded the sheet in half
+            raise ProbeRefused("the lab folded no flap (its record has no flap length)")
         second = prober.decide(again, name)
     except (ProbeFailed, ProbeRefused) as e:
         decision.evidence["flap_check"] = {**rule, "probe": {"error": str(e)}, "chosen": 0}
