@@ -293,14 +293,9 @@ def decide_property(trial: Trial, probe: ProbeOutcome, lab=None) -> tuple[Any, d
     """
     probers = _probers()
     if trial.method == "measured":
-        from ..reasoner.probing.reprobe import decide_with_reprobe
+        from ..reasoner.probing.reprobe import decide_with_reprobe, probing_again
 
-        again = None
-        if lab is not None:
-            def again(strength: float = 1.0, flap: float | None = None):
-                if flap is not None:
-                    return lab.probe(probe.target, probe.record.action, flap=flap)
-                return lab.probe(probe.target, probe.record.action, strength=strength)
+        again = probing_again(lab, probe.target, probe.record.action) if lab is not None else None
         kept = decide_with_reprobe(probers.create("measured"), probe.record, probe.name, again)
         probe.wall_s += sum(r.wall_time_s for r in kept.records[1:])
         return kept.decision.property, kept.decision.evidence

@@ -61,7 +61,7 @@ from ..model import (
 from .namers import Namer, NamedObject
 from .perception import DetectedObject, Perception, perceive
 from .probing import ProbeDecision, Prober
-from .probing.reprobe import decide_with_reprobe, probe_tag
+from .probing.reprobe import decide_with_reprobe, probe_tag, probing_again
 
 #: Where an object's properties came from in this run.
 SOURCE_KB = Source.KB
@@ -241,7 +241,6 @@ class PropertyReasoner:
         # first, the run is warned (e.g. a language model's reading of the images against the measurement).
         self._cross_check = cross_check
         self._other_records: list[ProbeRecord] = []     # the re-probe rule's probes not kept, of the last object
-        self._kept_record: ProbeRecord | None = None    # and the one kept
         self._writer: EvidenceWriter | None = None       # writes the probes' files during run()
 
     @property
@@ -399,7 +398,7 @@ class PropertyReasoner:
             return ReasonedObject(obj.name, obj.detection, stored.properties, SOURCE_KB, stored.provenance.value,
                                   stored.evidence, probe=files, decision=decision, kb_status=STATUS_CONFIRMED,
                                   kb={**facts, "check": check, "warnings": [], "lookalike_warning": False})
-        evidence = self._evidence(decision, action, failed, files)
+        evidence = self._evidence(record, decision, action, failed, files)
         stored, new = self.kb.learn(Entry(obj.name, {decision.property}, Provenance.PROBED, evidence,
                                           signature={**signature, "fingerprint": measured}))
         timings["kb"] += time.perf_counter() - t
@@ -423,7 +422,7 @@ class PropertyReasoner:
                 f"prober {self.prober.name!r} decided {decision.property.value} for {name}, which a "
                 f"{dim.value} object cannot have (expected one of {', '.join(p.value for p in allowed)})")
 
-    def _evidence(self, decision: ProbeDecision, action: ProbeAction, failed: list[dict],
+    def _evidence(self, record: ProbeRecord, decision: ProbeDecision, action: ProbeAction, failed: list[dict],
                   files: ProbeFiles | None, others: list[ProbeFiles] | None = None) -> dict:
         evidence = {"method": decision.method or self.prober.name, "action": action.value,
                     "prober": decision.evidence, "attempts": len(failed) + 1}
@@ -433,10 +432,10 @@ class PropertyReasoner:
             evidence.update(images=files.to_dict()["images"], sensing=str(files.sensing),
                             sensing_summary=files.sensing_summary, media=files.to_dict()["media"])
         rules = [decision.evidence.get(k) for k in ("reprobe", "flap_check")] if isinstance(decision.evidence, dict) else []
-        if files is not None and self._kept_record is not None:
-            # each probe's images next to its summary: the kept one's are the object's own, above
+        if files is not None:
+            # each probe's images next to its summary: the kept one's (``record``) are the object's own, above
             other = {probe_tag(r.strength, r.flap): f for r, f in zip(self._other_records, others or [])}
-            own = probe_tag(self._kept_record.strength, self._kept_record.flap)
+            own = probe_tag(record.strength, record.flap)
             for rule in rules:
                 for p in (rule or {}).get("probes", []):
                     if "error" in p:
@@ -466,7 +465,7 @@ class PropertyReasoner:
         others = [f for r in self._other_records
                   if (f := self._save(r, "probes", obj.name, probe_tag(r.strength, r.flap))) is not None]
         timings["save"] += time.perf_counter() - t
-        evidence = self._evidence(decision, action, failed, files, others)
+        evidence = self._evidence(record, decision, action, failed, files, others)
         measured = fingerprint(decision.property.value, decision.method or self.prober.name, action.value,
                                decision.evidence)
         t = time.perf_counter()
@@ -523,7 +522,9 @@ class PropertyReasoner:
         failed: list[dict] = []
         attempts = self.retries + 1
         again_s = [0.0]
-        self._other_records, self._kept_record = [], None
+        self._other_records = []
+
+        on_lab = probing_again(lab, target, action)
 
         def probe_again(strength: float = 1.0, flap: float | None = None) -> ProbeRecord:
             """The re-probe rule's second, firmer probe, or the flap check's fold (its time counts as probing)."""
@@ -532,9 +533,7 @@ class PropertyReasoner:
                           f"probing {name} again, {strength}× firmer (the decision was close)", i, n)
             t0 = time.perf_counter()
             try:
-                if flap is not None:
-                    return lab.probe(target, action, flap=flap)
-                return lab.probe(target, action, strength=strength)
+                return on_lab(strength, flap)
             finally:
                 spent = time.perf_counter() - t0
                 timings["probe"] += spent
@@ -565,6 +564,5 @@ class PropertyReasoner:
                 failed.append({"attempt": attempt, "stage": stage, "error": str(e), "refused": True})
                 break
             self._other_records = [r for k, r in enumerate(kept.records) if k != kept.chosen]
-            self._kept_record = kept.record
             return kept.record, kept.decision, failed
         return None, None, failed

@@ -295,7 +295,8 @@ def _second_look(rule: dict, why: str, column: str, probe_words) -> list[Block]:
                 q.get("summary") or q.get("error", ""), "kept" if k == kept else ""] for k, q in enumerate(probes)])]
     for k, q in enumerate(probes):
         if k != kept and q.get("images"):
-            blocks.append(Details(f"probe {k + 1} ({probe_words(q)}), not kept", [_probe_figures(q["images"], "side")]))
+            blocks.append(Details(f"probe {k + 1} ({column} {probe_words(q)}), not kept",
+                                  [_probe_figures(q["images"], "side")]))
     return blocks
 
 
@@ -314,7 +315,7 @@ def _evidence_blocks(ev: dict) -> list[Block]:
         blocks += _second_look(
             reprobe, f"The first probe's decision was close to a threshold ({reprobe.get('why', '')}), so the robot "
                      "probed the object again with a larger deformation; the clearer of the two decided.",
-            "strength", lambda q: f"strength {_fmt(q.get('strength'))}")
+            "strength", lambda q: _fmt(q.get("strength")))
     if isinstance(flap_check, dict) and flap_check.get("probes"):
         blocks += _second_look(
             flap_check, f"{str(flap_check.get('why', '')).capitalize()}. A flap that stays up shows a crease the sheet "

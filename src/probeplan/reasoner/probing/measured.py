@@ -169,7 +169,7 @@ def decide(record: ProbeRecord, name: str, thresholds: Thresholds | None = None)
         "branch": branch,
         "margin": margin,
         "strength": record.strength,
-        **({"flap_m": _rounded(record.flap)} if getattr(record, "flap", None) is not None else {}),
+        **({"flap_m": _rounded(record.flap)} if record.flap is not None else {}),
         "summary": "; ".join(f"{b['node']} {b['answer']} ({b['measure']} {b['value']} vs {b['threshold']})"
                              for b in branch) + f" → {prop.word} (margin {margin:.2f})",
     }

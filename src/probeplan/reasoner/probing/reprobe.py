@@ -33,7 +33,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from ...lab.base import ProbeFailed, ProbeRecord, ProbeRefused
+from ...lab.base import Lab, ProbeFailed, ProbeRecord, ProbeRefused, ProbeTarget
 from ...model import ProbeAction, Property
 from .base import ProbeDecision, Prober
 
@@ -70,6 +70,18 @@ def _summary(record: ProbeRecord, decision: ProbeDecision | None, error: str = "
     if error:
         out["error"] = error
     return out
+
+
+def probing_again(lab: Lab, target: ProbeTarget, action: ProbeAction) -> ProbeAgain:
+    """``probe_again`` on an open ``lab``: the same object probed firmer, or only a flap of it folded.
+
+    The firmer probe is asked for without ``flap``, so a lab written before flaps existed still serves it.
+    """
+    def again(strength: float = 1.0, flap: float | None = None) -> ProbeRecord:
+        if flap is not None:
+            return lab.probe(target, action, flap=flap)
+        return lab.probe(target, action, strength=strength)
+    return again
 
 
 def probe_tag(strength: float, flap: float | None) -> str:
@@ -138,7 +150,7 @@ def check_with_a_flap(prober: Prober, kept: Reprobed, name: str, probe_again: Pr
                    f"been too limp to stand up, so a {flap:g} m flap was folded too"}
     try:
         again = probe_again(flap=flap)
-        if getattr(again, "flap", None) is None:    # a lab that ignored the request folded the sheet in half
+        if again.flap is None:                      # a lab that ignored the request folded the sheet in half
             raise ProbeRefused("the lab folded no flap (its record has no flap length)")
         second = prober.decide(again, name)
     except (ProbeFailed, ProbeRefused) as e:
